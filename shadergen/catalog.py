@@ -128,6 +128,12 @@ class Technique:
     folder: Path = field(default=Path("."), compare=False)
 
     @property
+    def filters_linearly(self) -> bool:
+        """Reads an input through the linear filter: validation runs it in both filtering
+        forms (docs/validation.md, "Texture filtering")."""
+        return any(i.filter == "linear" for i in self.inputs.values())
+
+    @property
     def template_path(self) -> Path:
         """The body of the entry point: reads inputs, writes sg_out_<output>."""
         return self.folder / "main.j2"

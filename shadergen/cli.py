@@ -213,6 +213,11 @@ def _cell(x: float) -> str:
     return "inf" if x == float("inf") else f"{x:.3g}"
 
 
+def _bits(b) -> str:
+    """How a backend's hardware filter was judged: '' (float weights, gated) or ' (8-bit)'."""
+    return "" if b.subtexel_bits is None else f" ({b.subtexel_bits}-bit)"
+
+
 def _markdown_summary(report) -> str:
     """Per technique: its worst max-abs error over materials and outputs on each backend
     against the reference, the worst between backends, and the tolerance; FAIL where any
@@ -220,6 +225,7 @@ def _markdown_summary(report) -> str:
     targets_ran = sorted({b.target for c in report.cases for b in c.backends if b.metrics})
     worst: dict[str, dict[str, float]] = {}
     failed: set[tuple[str, str]] = set()
+    hw_columns: set[str] = set()
     for c in report.cases:
         row = worst.setdefault(c.technique, {})
         for b in c.backends:
@@ -228,6 +234,10 @@ def _markdown_summary(report) -> str:
             for m in b.metrics.values():
                 row[b.target] = max(row.get(b.target, 0.0), m.max_abs)
                 row["tol"] = max(row.get("tol", 0.0), m.tolerance)
+            for m in b.hardware.values():
+                key = f"{b.target} hw-filter{_bits(b)}"
+                hw_columns.add(key)
+                row[key] = max(row.get(key, 0.0), m.max_abs)
         for m in c.cross.values():
             row["cross"] = max(row.get("cross", 0.0), m.max_abs)
             if not m.ok:
@@ -237,10 +247,11 @@ def _markdown_summary(report) -> str:
         if (name, key) in failed:
             return "FAIL"
         return f"{worst[name][key]:.2g}" if key in worst[name] else "-"
-    lines = ["| technique | " + " | ".join(targets_ran) + " | between backends | tolerance |",
-             "|---|" + "---|" * (len(targets_ran) + 2)]
+    columns = targets_ran + sorted(hw_columns)
+    lines = ["| technique | " + " | ".join(columns) + " | between backends | tolerance |",
+             "|---|" + "---|" * (len(columns) + 2)]
     for name in sorted(worst):
-        lines.append(f"| `{name}` | " + " | ".join(cell(name, t) for t in targets_ran) +
+        lines.append(f"| `{name}` | " + " | ".join(cell(name, t) for t in columns) +
                      f" | {cell(name, 'cross')} | {worst[name].get('tol', 0):g} |")
     return "\n".join(lines)
 
@@ -255,6 +266,8 @@ def _summary(report) -> str:
         if c.error:
             rows.append(where + ("-", "-") + ("-",) * 8 + (f"ERROR: {c.error}",))
         metric_rows = [(b.target, o, m) for b in c.backends for o, m in b.metrics.items()]
+        metric_rows += [(f"{b.target} hw-filter{_bits(b)}", o, m)
+                        for b in c.backends for o, m in b.hardware.items()]
         metric_rows += [(*k.rsplit(":", 1), m) for k, m in c.cross.items()]
         for b in c.backends:
             if not b.metrics:
@@ -263,6 +276,8 @@ def _summary(report) -> str:
                             + (b.status.upper() + (f": {why}" if why else ""),))
         for label, o, m in metric_rows:
             status = "ok" if m.ok else "FAIL (non-finite)" if m.nonfinite else "FAIL"
+            if "hw-filter (" in label and not m.ok:
+                status = "measured"     # quantized hardware weights: not gated (validate.py)
             rows.append(where + (label, o, _cell(m.max_abs), _cell(m.max_rel), _cell(m.rmse),
                                  _cell(m.psnr), _cell(m.ulp_p99), f"{m.nan}/{m.inf}",
                                  f"{m.over:.1%}", _cell(m.tolerance), status))

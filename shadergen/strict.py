@@ -2,10 +2,13 @@
 
 - GLSL and GLSL ES: glslangValidator (the Khronos reference front end) for the file's stage
   and `#version`; its arguments per stage come from target.toml [glslang].
-- OpenCL C: a PoCL build with the target's options (-cl-std=CL1.2 -Werror) plus what no
-  compiler flags: clang accepts `x * 2.0` silently (double arithmetic in a float kernel), so
-  the source may contain no `double` and no unsuffixed float literal. The check never relies
-  on -cl-single-precision-constant (which would hide such literals instead of removing them).
+- OpenCL C: two front ends, so what one vendor's compiler accepts beyond the standard is
+  caught here: a build on the OpenCL platform (PoCL) with the target's build options plus
+  strict_build_options (-Werror), and clang in pedantic OpenCL C 1.2 mode (target.toml
+  `clang`; NVIDIA's compiler rejected the variadic macros PoCL took). Plus what no compiler
+  flags: clang accepts `x * 2.0` silently (double arithmetic in a float kernel), so the
+  source may contain no `double` and no unsuffixed float literal. The check never relies on
+  -cl-single-precision-constant (which would hide such literals instead of removing them).
 
 `catalog_variants()` renders every declared technique for every target (all parameters
 folded, and once more with every uniform-capable parameter a uniform), so a technique is
@@ -84,10 +87,32 @@ def check_glslang(t: Target, source: str, stage: str | None = None) -> tuple[boo
     return ok, log
 
 
+@functools.cache
+def clang() -> str:
+    tool = shutil.which("clang")
+    if not tool:
+        raise ToolMissing("clang is not installed (apt install clang): it is the second "
+                          "OpenCL C front end of the strict check")
+    return tool
+
+
+def check_clang(t: Target, source: str) -> tuple[bool, str]:
+    """clang's OpenCL C front end with the target's `clang` arguments (every warning an
+    error, pedantic)."""
+    with tempfile.TemporaryDirectory() as d:
+        f = Path(d) / "kernel.cl"
+        f.write_text(source, encoding="utf-8")
+        r = subprocess.run([clang(), "-x", "cl", *t.options["clang"], str(f)],
+                           capture_output=True, text=True, timeout=60)
+    log = (r.stdout + r.stderr).replace(str(f), "<source>")
+    return r.returncode == 0 and not log.strip(), log
+
+
 def check_opencl(t: Target, source: str) -> tuple[bool, str]:
     from .runners import BackendUnavailable, get_runner
     from .runners.base import CompileError
-    options = list(t.options.get("build_options", []))
+    options = list(t.options.get("build_options", [])) + \
+        list(t.options.get("strict_build_options", []))
     problems = []
     if "-Werror" not in options or not any(o.startswith("-cl-std=") for o in options):
         problems.append(f"build options {options} lack -Werror / -cl-std=")
@@ -102,6 +127,9 @@ def check_opencl(t: Target, source: str) -> tuple[bool, str]:
         runner.build(source, options)
     except CompileError as e:
         problems.append(str(e))
+    ok, log = check_clang(t, source)
+    if not ok:
+        problems.append("clang -x cl: " + log.strip())
     return not problems, "\n".join(problems)
 
 

@@ -26,6 +26,16 @@ _FLOAT_LITERAL = re.compile(
 _CALL = re.compile(_COMMENT + r"|\b([A-Za-z_]\w*)(?=\s*\()", re.S)
 
 
+def _matching_paren(source: str, open_: int) -> int:
+    """Index of the ')' closing the '(' at `open_`."""
+    depth = 0
+    for i in range(open_, len(source)):
+        depth += {"(": 1, ")": -1}.get(source[i], 0)
+        if depth == 0:
+            return i
+    raise ValueError(f"unbalanced parenthesis at offset {open_}")
+
+
 def format_float(x: float) -> str:
     """Shortest decimal that round-trips through float32, always with a '.' (so it is float)."""
     s = np.format_float_positional(np.float32(x), unique=True, trim="0")
@@ -102,8 +112,28 @@ class Target:
             return body
         return _CALL.sub(lambda m: m.group(1) or self.rename.get(m.group(2), m.group(2)), body)
 
+    def construct_calls(self, source: str) -> str:
+        """Constructor calls spelled as casts (target.toml [construct]): `vec3(a, f(b))`
+        becomes `((float3)(a, f(b)))`, so no variadic macro is needed to spell them."""
+        table = self.options.get("construct")
+        if not table:
+            return source
+        out, pos = [], 0
+        for m in _CALL.finditer(source):
+            if m.group(1) or m.group(2) not in table or m.start() < pos:
+                continue
+            open_ = source.index("(", m.end())
+            close = _matching_paren(source, open_)
+            out.append(source[pos:m.start()])
+            out.append(f"(({table[m.group(2)]})"
+                       f"{self.construct_calls(source[open_:close + 1])})")
+            pos = close + 1
+        out.append(source[pos:])
+        return "".join(out)
+
     def finish(self, source: str) -> str:
-        """Target-wide rewrites of rendered source (float literal suffixes)."""
+        """Target-wide rewrites of rendered source (constructors, float literal suffixes)."""
+        source = self.construct_calls(source)
         if self.float_suffix:
             source = _FLOAT_LITERAL.sub(
                 lambda m: m.group(1) or m.group(2) + self.float_suffix, source)

@@ -8,7 +8,7 @@ technique.toml, the one place it is declared).
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -21,6 +21,9 @@ from .reference import REFERENCES
 from .runners import BackendUnavailable, RunRequest, get_runner
 from .runners.base import CompileError
 
+# Defined when a linearly filtered technique runs in its exact-filtering form (preludes).
+EXACT_FILTERING = "SG_EXACT_FILTERING"
+
 
 @dataclass
 class BackendResult:
@@ -32,11 +35,29 @@ class BackendResult:
     outputs: dict[str, np.ndarray] = field(default_factory=dict, repr=False)
     seconds: float = 0.0              # compile (first time) + upload + run + read back
     file: str = ""                    # the pack file it ran
+    # Techniques with linearly filtered inputs (docs/validation.md, "Texture filtering"):
+    # `metrics` and `outputs` are the exact form's (SG_EXACT_FILTERING); `hardware` is the
+    # shipped hardware form against the reference, gated only where the device filters with
+    # float weights (subtexel_bits None), else measured and reported.
+    hardware: dict[str, Metrics] = field(default_factory=dict)
+    subtexel_bits: int | None = None
+    log: str = ""                     # the compiler's whole log, when it rejected the source
+
+    @property
+    def hardware_gated(self) -> bool:
+        return bool(self.hardware) and self.subtexel_bits is None
 
     def to_json(self, timings: bool = True) -> dict:
         d = {"target": self.target, "status": self.status, "reason": self.reason,
              "device": self.device, "file": self.file,
              "metrics": {k: m.to_json() for k, m in self.metrics.items()}}
+        if self.hardware:
+            d["hardware_filter"] = {"subtexel_bits": self.subtexel_bits,
+                                    "gated": self.hardware_gated,
+                                    "metrics": {k: m.to_json()
+                                                for k, m in self.hardware.items()}}
+        if self.log:
+            d["log"] = self.log
         if timings:
             d["seconds"] = round(self.seconds, 4)
         return d
@@ -104,11 +125,14 @@ class Report:
                 out.append(f"{where}: {c.error}")
             for b in c.backends:
                 if b.status == "error":
-                    why = b.reason.splitlines()[0] if b.reason else "error"
+                    why = "\n    ".join(b.reason.splitlines()[:6]) if b.reason else "error"
                     out.append(f"{where} {b.target}: {why}")
                 for o, m in b.metrics.items():
                     if not m.ok:
                         out.append(f"{where} {b.target}:{o}: {_why(m)}")
+                for o, m in b.hardware.items():
+                    if b.hardware_gated and not m.ok:
+                        out.append(f"{where} {b.target}:{o} (hardware filter): {_why(m)}")
             for k, m in c.cross.items():
                 if not m.ok:
                     out.append(f"{where} {k}: {_why(m)}")
@@ -168,22 +192,33 @@ def _run_backend(e: PackEntry, inputs, size, ref, device: str | None,
     except BackendUnavailable as err:
         return BackendResult(v.target.name, "skipped", str(err), file=v.file)
     t0 = time.perf_counter()
+    linear = v.technique.filters_linearly
     try:
-        out = runner.run(request_for(v, e.source, inputs, size))
+        req = request_for(v, e.source, inputs, size)
+        hardware = runner.run(req)
+        exact = runner.run(replace(req, defines=[EXACT_FILTERING])) if linear else hardware
     except CompileError as err:
-        return BackendResult(v.target.name, "error", f"compile failed: {err}",
-                             runner.describe(), seconds=time.perf_counter() - t0, file=v.file)
+        return BackendResult(v.target.name, "error",
+                             "compile failed:\n" + "\n".join(err.head()), runner.describe(),
+                             seconds=time.perf_counter() - t0, file=v.file, log=str(err))
     except Exception as err:   # a driver/runtime failure of this backend, not of the others
         return BackendResult(v.target.name, "error",
                              f"run failed: {type(err).__name__}: {err}", runner.describe(),
                              seconds=time.perf_counter() - t0, file=v.file)
     seconds = time.perf_counter() - t0
     tol = _tolerance(v.technique.tolerance.max_abs, budget)
-    metrics = {o.name: compare(out[o.name], ref[o.name], tol, o.channels)
-               for o in v.technique.outputs.values()}
-    status = "ok" if all(m.ok for m in metrics.values()) else "fail"
-    return BackendResult(v.target.name, status, "", runner.describe(), metrics, out,
-                         seconds, v.file)
+
+    def against_reference(out):
+        return {o.name: compare(out[o.name], ref[o.name], tol, o.channels)
+                for o in v.technique.outputs.values()}
+
+    r = BackendResult(v.target.name, "ok", "", runner.describe(), against_reference(exact),
+                      exact, seconds, v.file)
+    if linear:
+        r.hardware, r.subtexel_bits = against_reference(hardware), runner.subtexel_bits()
+    gated = list(r.metrics.values()) + (list(r.hardware.values()) if r.hardware_gated else [])
+    r.status = "ok" if all(m.ok for m in gated) else "fail"
+    return r
 
 
 def _groups(pack: Pack, targets: list[str] | None) -> dict[tuple[str, str], list[PackEntry]]:

@@ -94,7 +94,7 @@ def test_opencl_rejects_double_arithmetic_the_compiler_would_accept():
     assert "double" in _fails("opencl", "double d = 2.0f;\nsg_out_out = vec4((float)d);")
     t = targets()["opencl"]
     src = render_source(t, "sg_out_out = vec4(1.0f);", "e", outputs=["out"]) \
-        .replace("vec4(1.0f)", "vec4(1.0)")
+        .replace("((float4)(1.0f))", "((float4)(1.0))")
     r = strict(check_source, t, src, "planted")
     assert not r.ok and "unsuffixed literal `1.0`" in r.log
 

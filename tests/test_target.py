@@ -13,7 +13,7 @@ import pytest
 from conftest import require_runner
 from shadergen import parity
 from shadergen.catalog import techniques
-from shadergen.render import render_variant, technique_text
+from shadergen.render import render_source, render_variant, technique_text
 from shadergen.strict import ToolMissing, catalog_variants, double_hazards, glslang
 from shadergen.target import format_float, targets
 
@@ -109,8 +109,23 @@ def test_finish_suffixes_every_float_literal_and_nothing_else():
     out = cl.finish(src)
     assert out.startswith("float a = 1.0f + .5f + 2.f + 1e5f + 3.5e-3f + 7.0f;")
     assert "// 1.0 in a comment" in out and "/* 2.0 */" in out
-    assert "vec2(0.25f)" in out and "int i = 12;" in out and "v2 =" in out
+    assert "((float2)(0.25f))" in out and "int i = 12;" in out and "v2 =" in out
     assert targets()["glsl"].finish(src) == src
+
+
+def test_opencl_constructors_become_casts_without_variadic_macros():
+    # OpenCL C 1.2 s6.9 has no variadic macros (NVIDIA's compiler rejects them), so every
+    # constructor call is rewritten, nested ones and their arguments' calls included
+    cl = targets()["opencl"]
+    src = ("vec3 n = vec3(vec2(f(a, b), 1.0f), float(i)); // vec4(x) stays in comments\n"
+           "vec2 to = to_vec2(p); float sg_float2x = myvec3(q); ivec2 p = ivec2(int(u), 0);")
+    out = cl.construct_calls(src)
+    assert out.startswith("vec3 n = ((float3)(((float2)(f(a, b), 1.0f)), ((float)(i))));")
+    assert "// vec4(x) stays in comments" in out
+    assert "to_vec2(p)" in out and "myvec3(q)" in out
+    assert "((int2)(((int)(u)), 0))" in out
+    assert "#define vec" not in render_source(cl, "sg_out_out = vec4(1.0f);", "e",
+                                              outputs=["out"])
 
 
 def test_double_hazards_finds_what_the_compiler_accepts_silently():

@@ -21,6 +21,13 @@ class BackendUnavailable(Exception):
 class CompileError(Exception):
     """The backend rejected the generated source; str() carries the compiler log."""
 
+    def head(self, n: int = 5) -> list[str]:
+        """The log's first n error lines (the first n lines where none says error): what a
+        one-screen summary shows; the whole log goes in the report."""
+        lines = [ln.rstrip() for ln in str(self).splitlines() if ln.strip()]
+        errors = [ln for ln in lines if "error" in ln.lower() and "errors generated" not in ln]
+        return (errors or lines)[:n]
+
 
 @dataclass
 class RunRequest:
@@ -33,6 +40,29 @@ class RunRequest:
     outputs: list[str] = field(default_factory=list)       # each an RGBA float32 target
     options: list[str] = field(default_factory=list)       # compiler options of the target
     stage: str = ""      # "frag" | "comp" | "kernel"; "" = the runner tells from the source
+    defines: list[str] = field(default_factory=list)       # preprocessor names to define
+
+
+# Where the linear-filter probe samples: texel coordinate fractions strictly inside (0, 1),
+# none on a multiple of 1/2^16, so a quantized filter shows as weights on a coarse grid.
+PROBE_N = 4096
+
+
+def probe_fractions() -> np.ndarray:
+    return (np.arange(PROBE_N, dtype=np.float64) + 0.37) / PROBE_N
+
+
+def subtexel_bits(fractions: np.ndarray, weights: np.ndarray) -> int | None:
+    """The sub-texel precision of a linear filter from its weights at known fractions: None
+    where it filters with float weights (|w - f| within float32 rounding), else the fewest
+    bits b such that every weight is a multiple of 2^-b (Vulkan's subTexelPrecisionBits)."""
+    if np.max(np.abs(weights - fractions)) < 1e-6:
+        return None
+    for b in range(1, 17):
+        scaled = weights * 2.0 ** b
+        if np.max(np.abs(scaled - np.round(scaled))) < 1e-3:
+            return b
+    return None
 
 
 def parse_device(spec: str | None) -> tuple[str | None, int | None]:
@@ -68,3 +98,27 @@ class Runner:
     def run(self, req: RunRequest) -> dict[str, np.ndarray]:
         """Execute; return output name -> (H, W, 4) float32 with row 0 = pixel y 0."""
         raise NotImplementedError
+
+    def filter_weights(self) -> np.ndarray:
+        """The weight of texel 1 that this device's linear filter gives between two texels
+        at each of probe_fractions() (a 2x1 texture holding 0 and 1)."""
+        raise NotImplementedError
+
+    def subtexel_bits(self) -> int | None:
+        """This device's linear-filter precision, measured once (None: float weights)."""
+        if not hasattr(self, "_subtexel_bits"):
+            self._subtexel_bits = subtexel_bits(probe_fractions(),
+                                                self.filter_weights().astype(np.float64))
+        return self._subtexel_bits
+
+
+def with_defines(source: str, defines: list[str]) -> str:
+    """`source` with `#define NAME` lines after its #version line (GLSL requires #version
+    first), or at the top where it has none."""
+    if not defines:
+        return source
+    lines = "".join(f"#define {d}\n" for d in defines)
+    head, sep, rest = source.partition("\n")
+    if head.lstrip().startswith("#version"):
+        return head + sep + lines + rest
+    return lines + source

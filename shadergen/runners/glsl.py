@@ -24,8 +24,8 @@ import re
 
 import numpy as np
 
-from .base import (BackendUnavailable, CompileError, Runner, RunRequest, env_index,
-                   parse_device)
+from .base import (PROBE_N, BackendUnavailable, CompileError, Runner, RunRequest, env_index,
+                   parse_device, with_defines)
 
 # A full-screen triangle from gl_VertexID: no vertex buffer needed.
 _VERTEX = """#version 450 core
@@ -33,6 +33,16 @@ void main() {
     vec2 p = vec2(float((gl_VertexID << 1) & 2), float(gl_VertexID & 2));
     gl_Position = vec4(p * 2.0 - 1.0, 0.0, 1.0);
 }
+"""
+# The linear-filter probe (Runner.filter_weights): pixel i samples between the two texels
+# of `t` at fraction (i + 0.37) / PROBE_N.
+_PROBE = f"""#version 450 core
+uniform sampler2D t;
+out vec4 o;
+void main() {{
+    float f = (gl_FragCoord.x - 0.13) / {PROBE_N}.0;
+    o = texture(t, vec2((0.5 + f) * 0.5, 0.5));
+}}
 """
 _LOCAL_SIZE = re.compile(r"layout\s*\(([^)]*\blocal_size_[xyz]\b[^)]*)\)\s*in\s*;")
 
@@ -87,6 +97,20 @@ class GLSLRunner(Runner):
             i = self.ctx.info
         return f"{i['GL_RENDERER']} / {i['GL_VERSION']}"
 
+    def filter_weights(self) -> np.ndarray:
+        texels = np.array([[[0, 0, 0, 1], [1, 1, 1, 1]]], np.float32)
+        req = RunRequest(_PROBE, "main", (PROBE_N, 1), {"t": texels}, {"t": "linear"},
+                         outputs=["o"], stage="frag")
+        with self.ctx:
+            prog = GLSLRunner._program(self, _PROBE, False)
+            textures = self._bind_inputs(prog, req)
+            try:
+                out = self._fragment(prog, req)["o"]
+            finally:
+                for t in textures:
+                    t.release()
+        return out[0, :, 0]
+
     def _program(self, source: str, compute: bool):
         prog = self._programs.get(source)
         if prog is None:
@@ -132,7 +156,7 @@ class GLSLRunner(Runner):
                                "layout(local_size_x = ...) in;")
         if req.stage == "frag":
             local = None
-        prog = self._program(req.source, local is not None)
+        prog = self._program(with_defines(req.source, req.defines), local is not None)
         textures = self._bind_inputs(prog, req)
         try:
             return self._compute(prog, req, local) if local else self._fragment(prog, req)

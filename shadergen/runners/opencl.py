@@ -15,9 +15,18 @@ import os
 
 import numpy as np
 
-from .base import (BackendUnavailable, CompileError, Runner, RunRequest, env_index,
+from .base import (PROBE_N, BackendUnavailable, CompileError, Runner, RunRequest, env_index,
                    parse_device)
 
+# The linear-filter probe (Runner.filter_weights), as runners.glsl's.
+_PROBE = f"""__constant sampler_t s = CLK_NORMALIZED_COORDS_TRUE | CLK_ADDRESS_CLAMP_TO_EDGE |
+                          CLK_FILTER_LINEAR;
+kernel void probe(read_only image2d_t t, global float *o) {{
+    int i = get_global_id(0);
+    float f = ((float)i + 0.37f) / {PROBE_N}.0f;
+    o[i] = read_imagef(t, s, (float2)((0.5f + f) * 0.5f, 0.5f)).x;
+}}
+"""
 _VECTOR = {"vec2": 2, "vec3": 3, "vec4": 4, "color": 3}
 
 
@@ -66,12 +75,26 @@ class OpenCLRunner(Runner):
         key = (source, " ".join(options))
         prog = self._programs.get(key)
         if prog is None:
+            prog = self.cl.Program(self.ctx, source)
             try:
-                prog = self.cl.Program(self.ctx, source).build(options=options)
+                prog.build(options=options)
             except self.cl.RuntimeError as e:
-                raise CompileError(str(e))
+                # pyopencl's message repeats the status; the compiler's own log says why
+                log = prog.get_build_info(self.device, self.cl.program_build_info.LOG)
+                raise CompileError((log or "").strip() or str(e))
             self._programs[key] = prog
         return prog
+
+    def filter_weights(self) -> np.ndarray:
+        cl = self.cl
+        texels = np.array([[[0, 0, 0, 1], [1, 1, 1, 1]]], np.float32)
+        img = cl.image_from_array(self.ctx, texels, num_channels=4, mode="r")
+        buf = cl.Buffer(self.ctx, cl.mem_flags.WRITE_ONLY, PROBE_N * 4)
+        cl.Kernel(self.build(_PROBE, []), "probe")(self.queue, (PROBE_N,), None, img, buf)
+        out = np.empty(PROBE_N, np.float32)
+        cl.enqueue_copy(self.queue, out, buf)
+        self.queue.finish()
+        return out
 
     def _arg(self, typ: str, value):
         if typ in _VECTOR:
@@ -82,7 +105,7 @@ class OpenCLRunner(Runner):
 
     def run(self, req: RunRequest) -> dict[str, np.ndarray]:
         cl, (w, h) = self.cl, req.size
-        prog = self.build(req.source, req.options)
+        prog = self.build(req.source, req.options + [f"-D {d}" for d in req.defines])
         args = []
         for arr in req.textures.values():   # kernel argument order = declaration order
             args.append(cl.image_from_array(self.ctx, np.ascontiguousarray(arr, np.float32),

@@ -1,0 +1,120 @@
+"""What real drivers need, checked here: a vendor compiler's log reaches the user, and the
+tolerance model covers hardware texture filtering (docs/validation.md, "Texture filtering").
+
+NVIDIA's OpenCL compiler rejected every kernel PoCL accepted (variadic macros), and its GPUs
+filter with 8-bit sub-texel weights where llvmpipe and PoCL use float weights.
+"""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from click.testing import CliRunner
+
+from conftest import require_runner
+from shadergen.catalog import techniques
+from shadergen.cli import main
+from shadergen.ir import ParamValue
+from shadergen.pack import Pack, PackEntry, write_pack
+from shadergen.plan import Variant
+from shadergen.render import render_variant, technique_text
+from shadergen.runners.base import Runner, probe_fractions, subtexel_bits
+from shadergen.target import targets
+from shadergen.validate import EXACT_FILTERING, validate_pack
+
+SIZE = (32, 32)
+LINEAR = sorted(n for n, t in techniques().items() if t.filters_linearly)
+
+
+def _entry(technique: str, target: str) -> PackEntry:
+    t = techniques()[technique]
+    params = {n: ParamValue(n, p.type, p.default, False) for n, p in t.params.items()}
+    v = Variant(technique, t.slot, t, targets()[target], params)
+    return PackEntry(v, render_variant(v))
+
+
+def test_subtexel_bits_tells_float_weights_from_quantized_ones():
+    f = probe_fractions()
+    assert subtexel_bits(f, f.astype(np.float32).astype(np.float64)) is None
+    assert subtexel_bits(f, np.round(f * 256) / 256) == 8
+    assert subtexel_bits(f, np.floor(f * 16) / 16) == 4
+
+
+@pytest.mark.parametrize("runner", ["glsl", "opencl"])
+def test_the_cpu_backends_filter_with_float_weights(runner):
+    # why their hardware form is gated at the technique's tolerance (validate._run_backend)
+    assert require_runner(runner).subtexel_bits() is None
+
+
+@pytest.mark.parametrize("target", ["glsl", "glsl_es", "opencl"])
+def test_a_planted_syntax_error_shows_the_compilers_own_message(tmp_path, target):
+    require_runner(targets()[target].runner)
+    clean = _entry("skin_oily_blinn_phong", target)
+    dest = write_pack(Pack("broken", SIZE, [clean]), tmp_path / "broken")
+    source = clean.source.replace("sg_out_specular = ", "sg_out_specular = undeclared_name + ", 1)
+    (dest / clean.variant.file).write_text(source, encoding="utf-8")
+    r = CliRunner().invoke(main, ["validate", str(dest)])
+    assert r.exit_code == 1, r.output
+    failed = [ln for ln in r.output.splitlines() if ln.startswith("FAILED:")]
+    assert failed and "compile failed:" in failed[0]
+    # the compiler's own words, naming the identifier, follow on the next lines
+    text = r.output[r.output.index("compile failed:"):]
+    assert "undeclared_name" in text and "error" in text.lower(), text[:600]
+    assert "BUILD_PROGRAM_FAILURE" not in text
+
+
+def test_a_technique_calls_the_linear_filter_exactly_when_it_declares_a_linear_input():
+    # filters_linearly decides whether validation runs both forms: it must match the code
+    for name, t in techniques().items():
+        body, functions = technique_text(_entry(name, "glsl").variant)
+        assert ("sample_linear(" in body + functions) == t.filters_linearly, name
+    assert len(LINEAR) >= 10
+
+
+def _perturb_hardware(monkeypatch, bits):
+    """The runner's hardware filter made coarse (+2e-2 on every output) and reported as
+    `bits` sub-texel bits; its exact form (SG_EXACT_FILTERING) stays as it is."""
+    runner = require_runner("glsl")
+    cls = type(runner)
+    real_run = cls.run
+
+    def run(self, req):
+        out = real_run(self, req)
+        if EXACT_FILTERING not in req.defines:
+            out = {k: v + np.float32(2e-2) for k, v in out.items()}
+        return out
+    monkeypatch.setattr(cls, "run", run)
+    monkeypatch.setattr(Runner, "subtexel_bits", lambda self: bits)
+
+
+def test_a_quantizing_device_is_judged_on_the_exact_form_and_its_filter_measured(monkeypatch):
+    _perturb_hardware(monkeypatch, 8)
+    report = validate_pack(Pack("hw", SIZE, [_entry("jitter_disk_blur", "glsl")]), SIZE)
+    b = report.cases[0].backends[0]
+    assert report.ok and b.status == "ok" and b.subtexel_bits == 8
+    assert all(m.ok for m in b.metrics.values())
+    hw = b.hardware["blurred"]
+    assert not hw.ok and hw.max_abs > 1e-2          # measured and reported, not gated
+    assert b.to_json()["hardware_filter"]["gated"] is False
+
+
+def test_a_float_filtering_device_gates_the_hardware_form_too(monkeypatch):
+    _perturb_hardware(monkeypatch, None)
+    report = validate_pack(Pack("hw", SIZE, [_entry("jitter_disk_blur", "glsl")]), SIZE)
+    b = report.cases[0].backends[0]
+    assert not report.ok and b.status == "fail"
+    assert any("hardware filter" in f for f in report.failures)
+
+
+@pytest.mark.parametrize("target", ["glsl", "glsl_es", "opencl"])
+def test_the_exact_form_is_what_validation_gates_for_every_linear_technique(target):
+    require_runner(targets()[target].runner)
+    entries = [_entry(n, target) for n in LINEAR]
+    for e in entries:
+        assert EXACT_FILTERING in e.source     # one file, both forms
+    size = tuple(max(SIZE[i], max(techniques()[n].min_size[i] for n in LINEAR))
+                 for i in range(2))
+    report = validate_pack(Pack("lin", size, entries), size)
+    assert report.ok, report.failures
+    for c in report.cases:
+        b = c.backends[0]
+        assert b.hardware and b.hardware_gated, c.technique
