@@ -348,11 +348,14 @@ class _Progress:
               help="Exit 3 if any backend cannot start (default: report it as skipped).")
 @click.option("--allow-outside-imports", is_flag=True,
               help="Allow `import` of files outside FILE's folder.")
+@click.option("--jobs", "-j", type=click.IntRange(min=0), default=0,
+              help="Worker processes validating cases side by side (0: one per core from "
+                   "256x256 up, else 1).")
 @click.option("--markdown", is_flag=True,
               help="Print one row per technique (worst error per backend) as Markdown.")
 @_guard
 def validate(source, scene, backends, size, seed, as_json, report_dir, device_specs, progress,
-             require_backends, allow_outside_imports, markdown):
+             require_backends, allow_outside_imports, markdown, jobs):
     """Run every backend on identical inputs and diff against the float64 reference.
 
     SOURCE is a .sg file (built in memory) or a pack folder / manifest.json (validates the
@@ -383,7 +386,8 @@ def validate(source, scene, backends, size, seed, as_json, report_dir, device_sp
     only = list(backends) or None
     bar = _Progress(count_cases(pack, only), progress)
     try:
-        report = validate_pack(pack, _size(size), only, seed, progress=bar, devices=devices)
+        report = validate_pack(pack, _size(size), only, seed, progress=bar, devices=devices,
+                               jobs=jobs or None, keep_images=report_dir is not None)
     finally:
         bar.close()
     if report_dir:

@@ -7,7 +7,10 @@ technique.toml, the one place it is declared).
 """
 from __future__ import annotations
 
+import multiprocessing
+import os
 import time
+from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -279,12 +282,36 @@ def validate_case(entries: list[PackEntry], size: tuple[int, int], seed: int = 0
     return case
 
 
+def _case_job(job) -> CaseResult:
+    """validate_case in a worker process; without `keep` the images stay there (only the
+    figures come back: at 1024x1024 a case's arrays are ~100 MB to pickle)."""
+    *args, keep = job
+    case = validate_case(*args)
+    if not keep:
+        case.inputs, case.reference = {}, {}
+        for b in case.backends:
+            b.outputs = {}
+    return case
+
+
+def default_jobs(size: tuple[int, int], cases: int) -> int:
+    """Worker processes worth starting: one per core at 256x256 and above (inputs and the
+    float64 reference are CPU work that grows with the pixels), none below (a worker's start,
+    ~1 s, costs more than it saves)."""
+    if cases < 2 or size[0] * size[1] < 256 * 256:
+        return 1
+    return min(cases, os.cpu_count() or 1)
+
+
 def validate_pack(pack: Pack, size: tuple[int, int] | None = None,
                   targets: list[str] | None = None, seed: int = 0,
-                  progress=None, devices: dict[str, str] | None = None) -> Report:
+                  progress=None, devices: dict[str, str] | None = None,
+                  jobs: int | None = None, keep_images: bool = True) -> Report:
     """Validate every case of `pack` at `size` (default: the pack's resolution) on `targets`
     (default: all it has); `devices` maps a target name to a device spec (runners.base);
-    `progress(case)` is called after each case."""
+    `progress(case)` is called after each case. `jobs` worker processes validate cases side
+    by side (None: default_jobs; each opens its own contexts on the same devices); with
+    `keep_images` False, workers return figures without the arrays (no report images)."""
     t0 = time.perf_counter()
     size = tuple(size or pack.resolution)
     for e in pack.entries:
@@ -294,10 +321,23 @@ def validate_pack(pack: Pack, size: tuple[int, int] | None = None,
                        f"images of at least {need[0]}x{need[1]}; asked {size[0]}x{size[1]}",
                        e.variant.span, hint=f"use --size {max(size[0], need[0])}x"
                        f"{max(size[1], need[1])} or larger", code="E-size")
+    groups = list(_groups(pack, targets).values())
+    jobs = default_jobs(size, len(groups)) if jobs is None else max(1, jobs)
     cases = []
-    for entries in _groups(pack, targets).values():
-        case = validate_case(entries, size, seed, devices, pack.error_budget)
-        cases.append(case)
-        if progress:
-            progress(case)
+    if jobs == 1:
+        results = (validate_case(entries, size, seed, devices, pack.error_budget)
+                   for entries in groups)
+        for case in results:
+            cases.append(case)
+            if progress:
+                progress(case)
+        return Report(pack.scene, size, cases, seed, time.perf_counter() - t0)
+    # spawn, not fork: the parent may hold GL/CL contexts, which a forked child must not use
+    with ProcessPoolExecutor(jobs, mp_context=multiprocessing.get_context("spawn")) as pool:
+        work = [(entries, size, seed, devices, pack.error_budget, keep_images)
+                for entries in groups]
+        for case in pool.map(_case_job, work):
+            cases.append(case)
+            if progress:
+                progress(case)
     return Report(pack.scene, size, cases, seed, time.perf_counter() - t0)

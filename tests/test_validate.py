@@ -145,3 +145,12 @@ def test_every_technique_has_an_independent_reference():
         for bad in ("jinja2", "render", "target", "templates", "targets", "shadergen.render"):
             assert not any(m == bad or m.endswith("." + bad) for m in imported), \
                 (name, module.__name__, bad)
+
+
+def test_worker_processes_give_the_serial_figures():
+    # validate --jobs: cases in spawned workers (real resolutions); same figures, no images
+    pack = _pack()
+    serial = validate_pack(pack, (48, 32), jobs=1)
+    parallel = validate_pack(pack, (48, 32), jobs=2, keep_images=False)
+    assert parallel.to_json(timings=False) == serial.to_json(timings=False)
+    assert all(not b.outputs for c in parallel.cases for b in c.backends)

@@ -11,6 +11,7 @@ quantized here, once, so every backend and the reference see identical values.
 from __future__ import annotations
 
 import zlib
+from collections import OrderedDict
 from typing import Callable
 
 import numpy as np
@@ -61,23 +62,43 @@ def input_size(spec: Input, size: tuple[int, int]) -> tuple[int, int]:
     return max(1, round(w * spec.scale)), max(1, round(h * spec.scale))
 
 
+# Generated arrays by (kind, format, width, height, seed): a scene's materials share most
+# inputs, and at 1024x1024 generating them was most of validation's CPU time. Bounded, and
+# read-only, so a cached array cannot be changed behind a later case's back.
+_CACHE: OrderedDict[tuple, np.ndarray] = OrderedDict()
+_CACHE_BYTES = 1 << 30
+
+
+def _generate(kind: str, fmt: str, sw: int, sh: int, seed: int) -> np.ndarray:
+    key = (kind, fmt, sw, sh, seed)
+    if key in _CACHE:
+        _CACHE.move_to_end(key)
+        return _CACHE[key]
+    fn = GENERATORS[kind]
+    rng = np.random.default_rng([seed, zlib.crc32(kind.encode())])
+    arr = np.asarray(fn(sw, sh, rng))
+    if arr.shape != (sh, sw, 4):
+        raise ValueError(f"generator {kind!r} returned shape {arr.shape}, "
+                         f"expected {(sh, sw, 4)}")
+    arr = quantize(arr, fmt)
+    arr.flags.writeable = False
+    _CACHE[key] = arr
+    while sum(a.nbytes for a in _CACHE.values()) > _CACHE_BYTES and len(_CACHE) > 1:
+        _CACHE.popitem(last=False)
+    return arr
+
+
 def make_inputs(specs: dict[str, Input], size: tuple[int, int],
                 seed: int = 0) -> dict[str, np.ndarray]:
     """One array per declared input; each kind's stream is seeded by (seed, crc32(kind)) so
-    adding an input never changes another's values, and two inputs of one kind are equal."""
+    adding an input never changes another's values, and two inputs of one kind are equal.
+    The arrays are read-only (shared through a cache): copy one to change it."""
     out = {}
     for name, spec in specs.items():
-        fn = GENERATORS.get(spec.kind)
-        if fn is None:
+        if spec.kind not in GENERATORS:
             raise KeyError(f"input {name!r}: no generator for kind {spec.kind!r} "
                            f"(register one with @generator in shadergen/inputs/)")
-        rng = np.random.default_rng([seed, zlib.crc32(spec.kind.encode())])
-        sw, sh = input_size(spec, size)
-        arr = np.asarray(fn(sw, sh, rng))
-        if arr.shape != (sh, sw, 4):
-            raise ValueError(f"generator {spec.kind!r} returned shape {arr.shape}, "
-                             f"expected {(sh, sw, 4)}")
-        out[name] = quantize(arr, spec.format)
+        out[name] = _generate(spec.kind, spec.format, *input_size(spec, size), seed)
     return out
 
 

@@ -21,6 +21,8 @@ Scenes (world space: right-handed, y up, metres):
 """
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 
 from . import generator
@@ -272,6 +274,7 @@ def _bottom_y(x, z):
     return np.maximum(0.25 * x - 0.25 + 0.1 * np.sin(1.9 * z), -1.0)
 
 
+@functools.lru_cache(maxsize=2)   # six water inputs trace the same rays
 def _water(w, h):
     eye, target = WATER_CAMERA
     d = _camera_rays(w, h, eye, target, WATER_FOV_Y)
