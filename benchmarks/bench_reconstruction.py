@@ -30,7 +30,8 @@ import numpy as np
 from shadergen import api
 from shadergen.catalog import techniques
 from shadergen.inputs import semi_transparent as st
-from shadergen.reference.semi_transparent import LAYER_PATTERNS, bilinear_upscale
+from shadergen.reference.semi_transparent import bilinear_upscale
+from shadergen.tables.semi import LAYER_PATTERNS
 
 
 def rgba(a) -> np.ndarray:

@@ -1,6 +1,6 @@
 """Technique declarations: parameters, inputs, outputs, tolerances, seed slides.
 
-Each technique is a folder ``templates/<name>/`` holding ``technique.toml`` (this data) and
+Each technique is a folder ``techniques/<name>/`` holding ``technique.toml`` (this data) and
 ``main.j2`` (its target-neutral body). The declaration is the one place that drives the DSL
 checker, the generated uniforms, the manifest, the validation inputs and ``shadergen list``.
 """
@@ -16,7 +16,7 @@ try:
 except ModuleNotFoundError:  # Python 3.10
     import tomli as tomllib
 
-from .resources import subfolders, templates_root
+from .resources import subfolders, techniques_root
 
 # Parameter types and how many float components each carries.
 PARAM_COMPONENTS = {"float": 1, "int": 1, "bool": 1, "vec2": 2, "vec3": 3, "vec4": 4, "color": 3}
@@ -183,7 +183,7 @@ def _load(folder: Path) -> Technique:
 def techniques() -> dict[str, Technique]:
     """Every declared technique, by name, in sorted order."""
     found = {}
-    for folder in subfolders(templates_root()):
+    for folder in subfolders(techniques_root()):
         if (folder / "technique.toml").is_file():
             t = _load(folder)
             if t.name != folder.name:

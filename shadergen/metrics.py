@@ -3,7 +3,7 @@
 `compare` is the single place that decides pass/fail (loopy keeps its tolerance check in one
 replaceable function too): an output passes when it has no NaN/Inf where the reference is
 finite and its largest absolute error is within the technique's tolerance
-(templates/<name>/technique.toml, [tolerance], with its reason). Every other figure is
+(techniques/<name>/technique.toml, [tolerance], with its reason). Every other figure is
 reported, not judged: relative error, RMSE, PSNR, the ULP distribution, the share of pixels
 over tolerance.
 """

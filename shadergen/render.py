@@ -1,4 +1,4 @@
-"""Render a Variant into target source: technique body (templates/) inside the target's
+"""Render a Variant into target source: technique body (techniques/) inside the target's
 prelude and entry point (targets/<t>/)."""
 from __future__ import annotations
 
@@ -12,7 +12,7 @@ import jinja2.meta
 from . import __version__
 from .errors import ExitCode, fail
 from .plan import Variant, uniform_name
-from .resources import targets_root, templates_root
+from .resources import targets_root, techniques_root
 from .tables import all_tables
 from .target import Target
 
@@ -20,7 +20,7 @@ from .target import Target
 @functools.cache
 def _env() -> jinja2.Environment:
     return jinja2.Environment(
-        loader=jinja2.FileSystemLoader([str(templates_root()), str(targets_root())]),
+        loader=jinja2.FileSystemLoader([str(techniques_root()), str(targets_root())]),
         undefined=jinja2.StrictUndefined, trim_blocks=True, lstrip_blocks=True,
         keep_trailing_newline=True, autoescape=False)
 
@@ -55,7 +55,7 @@ def technique_text(v: Variant) -> tuple[str, str]:
                tables=all_tables())
     body = env.get_template(_rel(v.technique.template_path)).render(**ctx)
     functions = ""
-    if v.technique.functions_path.is_file():   # file-scope helpers (templates/_lib/ too)
+    if v.technique.functions_path.is_file():   # file-scope helpers (techniques/_lib/ too)
         functions = env.get_template(_rel(v.technique.functions_path)).render(**ctx)
     return body, functions
 

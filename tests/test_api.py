@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from conftest import EXAMPLES, require_runner
+from shadergen.testing import EXAMPLES, require_runner
 from shadergen import api
 from shadergen.errors import ShadergenError
 from shadergen.runners import BackendUnavailable

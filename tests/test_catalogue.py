@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import pytest
 
-from conftest import require_runner
+from shadergen.testing import require_runner
 from shadergen import api
 from shadergen.catalog import techniques
 from shadergen.target import targets

@@ -24,24 +24,7 @@ from shadergen.dsl.parser import MAX_DEPTH, MAX_SOURCE_BYTES, parse
 from shadergen.dsl.reserved import name_problem, reserved_words
 from shadergen.errors import ExitCode, ShadergenError
 
-CASES = Path(__file__).parent / "dsl_cases"
-ROOT = Path(__file__).resolve().parents[1]
-
-
-def fake_catalog() -> dict:
-    """The real catalogue plus tests/dsl_cases/techniques; fake_sss.strength is required."""
-    cat = dict(techniques())
-    for d in sorted((CASES / "techniques").iterdir()):
-        t = _load(d)
-        cat[t.name] = t
-    sss = cat["fake_sss"]
-    params = dict(sss.params)
-    params["strength"] = dataclasses.replace(params["strength"], default=None)
-    cat["fake_sss"] = dataclasses.replace(sss, params=params)
-    return cat
-
-
-CAT = fake_catalog()
+from dsl_support import CASES, CAT, ROOT  # noqa: F401  (test_dsl_props shares them)
 
 
 def errors_of(fn) -> list:

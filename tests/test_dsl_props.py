@@ -31,7 +31,7 @@ from shadergen.dsl.parser import parse
 from shadergen.dsl.reserved import DSL_KEYWORDS
 from shadergen.errors import ExitCode, ShadergenError
 
-from test_dsl import CASES, CAT, ROOT
+from dsl_support import CASES, CAT, ROOT
 
 SCALE = int(os.environ.get("SHADERGEN_PROPS_SCALE", "1"))
 HEALTH = [HealthCheck.too_slow, HealthCheck.data_too_large]

@@ -10,7 +10,7 @@ from pathlib import Path
 import pytest
 from click.testing import CliRunner
 
-from conftest import EXAMPLES, ROOT, require_runner
+from shadergen.testing import EXAMPLES, ROOT, require_runner
 from shadergen.catalog import techniques
 from shadergen.cli import main
 

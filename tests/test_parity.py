@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 
-from conftest import ROOT, require_runner
+from shadergen.testing import ROOT, require_runner
 from shadergen import parity
 from shadergen.target import targets
 

@@ -52,7 +52,7 @@ def test_the_plan_prints_as_data():
 
 
 def test_the_showcase_uses_every_technique_of_the_catalogue():
-    from conftest import EXAMPLES
+    from shadergen.testing import EXAMPLES
     from shadergen.catalog import techniques
     from shadergen.dsl import check_file
     plan = make_plan(check_file(EXAMPLES / "showcase.sg").scene("showcase"))
@@ -60,7 +60,7 @@ def test_the_showcase_uses_every_technique_of_the_catalogue():
 
 
 def test_docs_catalogue_is_the_current_one_and_every_technique_has_a_section():
-    from conftest import ROOT
+    from shadergen.testing import ROOT
     from shadergen.catalog import techniques
     from shadergen.cli import catalogue_markdown
     doc = ROOT / "docs/techniques.md"

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 from click.testing import CliRunner
 
-from conftest import require_runner
+from shadergen.testing import require_runner
 from shadergen.catalog import techniques
 from shadergen.cli import main
 from shadergen.ir import ParamValue

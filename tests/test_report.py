@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 from click.testing import CliRunner
 
-from conftest import EXAMPLES, require_runner
+from shadergen.testing import EXAMPLES, require_runner
 from shadergen.cli import main
 from shadergen.report import NONFINITE_RGB, OVER_RGB, Display, heatmap, write_png
 

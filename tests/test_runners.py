@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from conftest import require_runner
+from shadergen.testing import require_runner
 from shadergen.runners import BackendUnavailable, RunRequest, get_runner, parse_device
 from shadergen.runners.base import CompileError
 from shadergen.runners.glsl import compute_local_size

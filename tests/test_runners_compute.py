@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import pytest
 
-from conftest import require_runner
+from shadergen.testing import require_runner
 from shadergen.catalog import techniques
 from shadergen.ir import ParamValue
 from shadergen.metrics import compare_pair

@@ -7,7 +7,7 @@ from __future__ import annotations
 import pytest
 from click.testing import CliRunner
 
-from conftest import EXAMPLES
+from shadergen.testing import EXAMPLES
 from shadergen.catalog import techniques
 from shadergen.cli import main
 from shadergen.render import render_source

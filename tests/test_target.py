@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from conftest import require_runner
+from shadergen.testing import require_runner
 from shadergen import parity
 from shadergen.catalog import techniques
 from shadergen.render import render_source, render_variant, technique_text

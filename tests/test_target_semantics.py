@@ -12,7 +12,7 @@ import math
 import numpy as np
 import pytest
 
-from conftest import require_runner
+from shadergen.testing import require_runner
 from shadergen.render import render_source
 from shadergen.runners.base import RunRequest
 from shadergen.target import targets

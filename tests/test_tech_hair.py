@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from conftest import EXAMPLES, require_runner
+from shadergen.testing import EXAMPLES, require_runner
 from shadergen import api
 
 BACKENDS = ["glsl", "glsl_es", "opencl"]

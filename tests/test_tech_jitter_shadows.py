@@ -9,10 +9,10 @@ import math
 import numpy as np
 import pytest
 
-from conftest import EXAMPLES, require_runner
+from shadergen.testing import EXAMPLES, require_runner
 from shadergen import api
-from shadergen.inputs import jitter as jt
-from shadergen.reference.jitter import pattern_index, pixel_hash
+from shadergen.tables import jitter as jt
+from shadergen.reference.pixels import pattern_index, pixel_hash
 from shadergen.reference.shadows import compare_margin
 from shadergen.render import render_variant
 
@@ -207,7 +207,7 @@ def test_screen_door_kills_before_any_other_fetch(backend):
 def _dithered_leaf():
     """48x48: a flat wall (colour 0) with a screen-door leaf (colour 1) on the same depth and
     normal, three bands of alpha 0.2 / 0.4 / 0.6: only the flag tells the dither apart."""
-    from shadergen.inputs.transparency_simple import screen_door_kept
+    from shadergen.tables.dither import screen_door_kept
     x, y = np.meshgrid(np.arange(48), np.arange(48))
     alpha = np.array([0.2, 0.4, 0.6])[np.minimum(y // 16, 2)]
     flag = screen_door_kept(x, y, alpha).astype(float)

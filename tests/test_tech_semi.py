@@ -12,7 +12,7 @@ from shadergen import api
 from shadergen.catalog import techniques
 from shadergen.reference.semi_transparent import bilinear_upscale
 
-from conftest import EXAMPLES, require_runner
+from shadergen.testing import EXAMPLES, require_runner
 
 BACKENDS = ("glsl", "opencl")
 SEMI = ("semi_checker_gbuffer", "semi_checker_resolve", "semi_layers_gbuffer",

@@ -12,10 +12,10 @@ import math
 import numpy as np
 import pytest
 
-from conftest import EXAMPLES, require_runner
+from shadergen.testing import EXAMPLES, require_runner
 from shadergen import api
 from shadergen.catalog import techniques
-from shadergen.inputs.skin_extra import SKIN_PROFILE
+from shadergen.tables.skin import SKIN_PROFILE
 from shadergen.reference import skin_extra as sx
 
 BACKENDS = ["glsl", "opencl"]
@@ -135,7 +135,7 @@ def test_the_taps_cover_the_annulus_with_equal_areas(patterns, poisson):
     r = np.hypot(taps[..., 0], taps[..., 1])
     assert taps.shape == (patterns, 8, 2) and np.all((r >= 1 / 3 - 1e-7) & (r <= 1 + 1e-7))
     # the unit-disc tables stay off the centre (the template divides by |d|^2)
-    from shadergen.inputs.jitter import alternating_table
+    from shadergen.tables.jitter import alternating_table
     disc = alternating_table(patterns, 8, "poisson" if poisson else "uniform")
     assert np.min(np.hypot(disc[..., 0], disc[..., 1])) > 0.05
     if not poisson:   # Vogel: equal areas stay equal, r'^2 = 1/9 + 8/9 (i + 0.5) / n in turn
@@ -324,7 +324,7 @@ def test_shadow_translucency_sensitivity_stays_inside_its_tolerance(size):
 # -- texture-space diffusion ------------------------------------------------------------------
 
 def test_the_blur_curve_is_gpu_gems_listing_14_5s_renormalised():
-    from shadergen.inputs.skin_extra import gauss_bins
+    from shadergen.tables.skin import gauss_bins
     c = gauss_bins()
     assert np.allclose(np.round(np.array(c) * 0.99953, 3), [0.006, 0.061, 0.242, 0.383, 0.242, 0.061, 0.006])
     assert math.isclose(sum(c), 1.0, abs_tol=1e-12) and c == c[::-1]

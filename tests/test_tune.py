@@ -5,7 +5,7 @@ import json
 
 from click.testing import CliRunner
 
-from conftest import require_runner
+from shadergen.testing import require_runner
 from shadergen.cli import main
 from shadergen.tune import tune
 

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 from click.testing import CliRunner
 
-from conftest import EXAMPLES, require_runner
+from shadergen.testing import EXAMPLES, require_runner
 from shadergen.cli import main
 from shadergen.dsl import check_file
 from shadergen.pack import build_pack, write_pack

@@ -12,7 +12,7 @@ import re
 import pytest
 from click.testing import CliRunner
 
-from conftest import require_runner
+from shadergen.testing import require_runner
 from shadergen.catalog import techniques
 from shadergen.cli import main
 from shadergen.ir import ParamValue

@@ -1,4 +1,4 @@
-"""templates/ and targets/ ship inside the wheel and are found from an installed package."""
+"""techniques/ and targets/ ship inside the wheel and are found from an installed package."""
 from __future__ import annotations
 
 import os
@@ -10,7 +10,7 @@ import venv
 
 import pytest
 
-from conftest import EXAMPLES, ROOT, require_runner
+from shadergen.testing import EXAMPLES, ROOT, require_runner
 
 
 @pytest.mark.slow
@@ -36,7 +36,7 @@ def test_installed_wheel_runs_from_another_directory(tmp_path):
     work.mkdir()
     shutil.copytree(EXAMPLES, work, dirs_exist_ok=True)   # the showcase imports its siblings
     where = subprocess.run([py, "-c", "import shadergen.resources as r, shadergen; "
-                            "print(shadergen.__file__); print(r.templates_root()); "
+                            "print(shadergen.__file__); print(r.techniques_root()); "
                             "print(r.targets_root())"],
                            cwd=work, env=env, capture_output=True, text=True, check=True)
     for line in where.stdout.split():

@@ -1,8 +1,10 @@
 """Deterministic procedural inputs (G-buffers, maps), one generator per input kind.
 
-Generators live in the modules of this package (one per technique category), registered with
-@generator(kind) and imported below; the kind is what technique.toml's inputs name. The
-generic scenes every category may use are in gbuffer.py (docs/validation.md lists them).
+A generator only one technique uses lives in ``techniques/<name>/inputs.py``; the scenes and
+maps several techniques share are the modules of this package (gbuffer.py: the generic
+G-buffer scenes, docs/validation.md lists them). Each registers with @generator(kind), the
+kind being what technique.toml's inputs name. Input generation never imports a reference:
+tables both sides read are declared in shadergen.tables.
 
 Arrays are (height, width, 4) float32, row 0 = pixel y 0 (GL's bottom row, OpenCL's first
 row: the runners upload them unflipped on both). Inputs declared 8-bit or half-float are
@@ -105,8 +107,11 @@ def make_inputs(specs: dict[str, Input], size: tuple[int, int],
 def _import_all() -> None:
     import importlib
     import pkgutil
+
+    from ..resources import import_folder_modules, techniques_root
     for m in pkgutil.iter_modules(__path__):
         importlib.import_module(f"{__name__}.{m.name}")
+    import_folder_modules("shadergen.techniques", techniques_root(), "inputs")
 
 
 _import_all()

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..reference.semi_transparent import LAYER_PATTERNS
+from ..tables.semi import LAYER_PATTERNS
 from . import generator, rgba
 
 LIGHT_DIR = np.array([0.45, 0.55, 0.70]) / np.linalg.norm([0.45, 0.55, 0.70])

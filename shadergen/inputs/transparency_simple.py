@@ -1,33 +1,14 @@
 """Simple transparency inputs (Drobot slides 14-20): screen-door surfaces, and the frame the
 edge-AA pass sees after a screen-door surface was drawn.
 
-The 2x2 ordered-dither thresholds of slide 17 live here once for the template (through
-`tables.screen_door_thresholds`) and for the edge-AA frame's generator; the reference keeps
-its own copy, written from the slide.
+The 2x2 ordered-dither thresholds of slide 17 are declared once, in shadergen/tables/dither.py.
 """
 from __future__ import annotations
 
 import numpy as np
 
-from ..tables import table
-from ..target import format_float
+from ..tables.dither import screen_door_kept
 from . import generator
-
-# Slide 17, jitteredTransparency: jitterTable[(x % 2) + 2 (y % 2)].
-SCREEN_DOOR_THRESHOLDS = (0.0, 0.26, 0.51, 0.76)
-
-
-@table("screen_door_thresholds")
-def screen_door_thresholds() -> list[str]:
-    return [format_float(t) for t in SCREEN_DOOR_THRESHOLDS]
-
-
-def screen_door_kept(x: np.ndarray, y: np.ndarray, alpha: np.ndarray) -> np.ndarray:
-    """Pixels a screen-door surface of `alpha` keeps (float32 compare, as the shaders do)."""
-    t = np.asarray(SCREEN_DOOR_THRESHOLDS, np.float32)[(x % 2) + 2 * (y % 2)]
-    a = np.asarray(alpha, np.float32)
-    return ~((t > a) | (a <= 0))
-
 
 ALPHA_BANDS = (0.0, 0.2, 0.4, 0.6, 0.9, 1.0)     # -> 0, 25, 50, 75, 100, 100 % coverage
 

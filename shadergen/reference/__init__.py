@@ -1,6 +1,11 @@
 """Independent numpy float64 references, one function per technique, written from the formulas
 in TECHNIQUES.md and the cited sources -- never from the templates.
 
+Each technique's reference is ``techniques/<name>/reference.py`` (registered with
+@reference(name)); this package holds the registry and the helpers several references share
+(texture sampling, pixels, optics). A reference never imports input-generation code: tables
+both sides read are declared in shadergen.tables.
+
 A reference takes ``inputs`` (name -> (H, W, 4) array) and ``params`` (name -> value, with
 uniforms at their values) and returns output name -> (H, W, 4) float64 array.
 """
@@ -33,11 +38,15 @@ def rgba(rgb: np.ndarray, a: float = 1.0) -> np.ndarray:
 
 
 def _import_all() -> None:
-    """Import every module of this package: each registers its references."""
+    """Import every module of this package, then every technique folder's reference.py: each
+    registers its references."""
     import importlib
     import pkgutil
+
+    from ..resources import import_folder_modules, techniques_root
     for m in pkgutil.iter_modules(__path__):
         importlib.import_module(f"{__name__}.{m.name}")
+    import_folder_modules("shadergen.techniques", techniques_root(), "reference")
 
 
 _import_all()

@@ -1,7 +1,7 @@
 """Jittering references (Drobot slides 6-13): rotating-disk and alternating-pattern gathers.
 
 Written from the slides' description: offsets from the declared tables (a table is a constant
-of the technique, shared with the generator: shadergen/inputs/jitter.py), the per-pixel
+of the technique, declared in shadergen/tables/jitter.py), the per-pixel
 rotation, and bilinear filtering as GL / OpenCL define it (texel centres at +0.5, clamp to
 edge; GL 4.5 s8.14.2, OpenCL 1.2 s8.2).
 """
@@ -9,36 +9,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..inputs.jitter import alternating_table, disk_table
+from ..tables.jitter import alternating_table, disk_table
 from . import reference
-from .texture import sample_linear
-
-# R2 lattice constants (Roberts 2018, 0.7548776662 and 0.5698402910) rounded to 12 bits.
-HASH_A = (3092 / 4096, 2334 / 4096)
-
-
-def pixel_grid(h: int, w: int) -> tuple[np.ndarray, np.ndarray]:
-    """Integer pixel coordinates (x, y), row 0 = pixel y 0."""
-    return np.meshgrid(np.arange(w, dtype=np.float64), np.arange(h, dtype=np.float64))
-
-
-def pixel_hash(x: np.ndarray, y: np.ndarray) -> np.ndarray:
-    """fract(x a1 + y a2) in [0, 1)."""
-    v = x * HASH_A[0] + y * HASH_A[1]
-    return v - np.floor(v)
-
-
-def bilinear(tex: np.ndarray, u: np.ndarray, v: np.ndarray) -> np.ndarray:
-    """Bilinear sample of (H, W, C) `tex` at normalized (u, v) (texture.sample_linear)."""
-    return sample_linear(tex, np.stack([u, v], -1))
-
-
-def pattern_index(x: np.ndarray, y: np.ndarray, k: int) -> np.ndarray:
-    """The alternating pattern of pixel (x, y): (x + y s) mod K, s = 1 for K <= 3 (K = 2:
-    slide 11's (x + y) % 2), else K / 2 (K = 4: all four in every 2x2 block)."""
-    s = 1 if k <= 3 else k // 2
-    return ((x + y * s) % k).astype(int)
-
+from .pixels import bilinear, pattern_index, pixel_grid, pixel_hash
 
 def _kind(params: dict) -> str:
     return "poisson" if params["poisson"] else "uniform"

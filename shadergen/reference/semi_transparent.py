@@ -15,18 +15,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..tables.semi import LAYER_PATTERNS
 from . import reference, rgba
-
-# Quad position q = (x & 1) + 2 * (y & 1) -> owning layer (0 = solid, 1..3 transparent, back to
-# front). Slide 34 draws the quads "O T1 / T1 O", "O T2 / T1 O", "T3 O / T1 T2"; 75:25 gives
-# the solid three positions.
-LAYER_PATTERNS = {
-    0: ("2 layers 75:25", (0, 0, 0, 1)),
-    1: ("2 layers 50:50 (checkerboard)", (0, 1, 1, 0)),
-    2: ("3 layers 50:25:25", (0, 2, 1, 0)),
-    3: ("4 layers 25:25:25:25", (3, 0, 1, 2)),
-}
-
 
 def _f64(a: np.ndarray) -> np.ndarray:
     return np.asarray(a, np.float64)

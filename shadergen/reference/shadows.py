@@ -3,15 +3,15 @@
 Paraboloid mapping after Brabec, Annen, Seidel, "Shadow mapping for hemispherical and
 omnidirectional light sources" (2002): s = v.xy / (1 + |v.z|); the map layout is the one
 shadergen/inputs/shadows.py documents (r front = towards -z, g back). Slide 11's patterns
-(gPCFJitter1/2) are the k = 2 square ring of the declared table (inputs/jitter.py).
+(gPCFJitter1/2) are the k = 2 square ring of the declared table (tables/jitter.py).
 """
 from __future__ import annotations
 
 import numpy as np
 
-from ..inputs.jitter import alternating_table
+from ..tables.jitter import alternating_table
 from . import reference
-from .jitter import pattern_index, pixel_grid, pixel_hash
+from .pixels import pattern_index, pixel_grid, pixel_hash
 
 
 def paraboloid_uv(v: np.ndarray) -> np.ndarray:

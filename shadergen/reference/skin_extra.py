@@ -8,7 +8,7 @@ written from the formulas of the cited sources, never from the templates:
   G = min(1, 2 (N.H)(N.V) / (V.H), 2 (N.H)(N.L) / (V.H)); Schlick 1994 for F.
 - Screen-space SSS (slides 61-63) with the six-Gaussian profile of GPU Gems 3 ch. 14
   (Table 14-1), G(v, r) = exp(-r^2 / 2v) / (2 pi v); the 9-tap quadrature the technique
-  declares (templates/skin_sss_screen/technique.toml summary).
+  declares (techniques/skin_sss_screen/technique.toml summary).
 - Backside translucency (slides 70-71; Green 2004, GPU Gems ch. 16): max(-N.L, 0)
   exp(-sigma t), t from a thickness map or from the light's shadow depth map.
 """
@@ -16,10 +16,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..inputs.jitter import alternating_table
-from ..inputs.skin_extra import SKIN_PROFILE
+from ..tables.jitter import alternating_table
+from ..tables.skin import SKIN_PROFILE
 from . import dot, normalize, reference, rgba
-from .jitter import pattern_index, pixel_grid
+from .pixels import pattern_index, pixel_grid
 
 
 def _vec(params: dict, name: str) -> np.ndarray:
@@ -131,7 +131,7 @@ def shadow_thickness(inputs: dict, params: dict) -> np.ndarray:
 def shadow_sensitivity(inputs: dict, params: dict) -> float:
     """Largest change of the output per texel of shadow-map uv on skin pixels with t > 0:
     sigma x output x the spread of the 4 map texels read, in metres (the tolerance's reason,
-    templates/skin_translucency_shadow/technique.toml, multiplies it by the uv error)."""
+    techniques/skin_translucency_shadow/technique.toml, multiplies it by the uv error)."""
     _, p = _surface(inputs, params)
     d = p - _vec(params, "light_pos")
     v = d / np.linalg.norm(d, axis=-1, keepdims=True)
@@ -258,7 +258,7 @@ def skin_sss_texture_blur(inputs: dict, params: dict) -> dict:
     """One separable step of GPU Gems 3 ch. 14.4's chain: 7 bilinear taps sigma_uv apart along
     u or v, sigma_uv = sqrt(variance) world_per_mm stretch, weights the unit-bin masses of
     N(0, 1) (listing 14-5's curve, renormalised)."""
-    from ..inputs.skin_extra import gauss_bins
+    from ..tables.skin import gauss_bins
     from .jitter import bilinear
     tex = inputs["irradiance"]
     st = inputs["stretch"].astype(np.float64)

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import reference
-from .jitter import pixel_grid
+from .pixels import pixel_grid
 
 # Slide 17, jitteredTransparency's jitterTable, indexed by (x % 2) + 2 (y % 2).
 THRESHOLDS = np.array([0.0, 0.26, 0.51, 0.76], np.float32)

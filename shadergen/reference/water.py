@@ -28,7 +28,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import reference, rgba
-from .glass import refract, schlick   # Snell's law in vector form; Schlick 1994 from an IOR
+from .optics import refract, schlick   # Snell's law in vector form; Schlick 1994 from an IOR
 from .texture import pixel_uv, sample_linear
 
 

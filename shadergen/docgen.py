@@ -1,0 +1,74 @@
+"""docs/techniques.md, generated from the technique folders: one command, and a test that
+fails when the committed page is stale (tests/test_docs.py).
+
+    python -m shadergen.docgen            # rewrite docs/techniques.md
+    python -m shadergen.docgen --check    # exit 1 if it is stale
+
+The page is techniques/_docs/intro.md, then one part per section of
+techniques/_docs/sections.toml: its text (techniques/_docs/<section>.md) with, at its
+``<!-- techniques -->`` line, the ``doc.md`` of every technique of the section's categories,
+in the section's `order`, then the others by seed slides and name. ``<!-- catalogue -->`` in any part becomes the
+`shadergen list --markdown` table. Measured figures (which vary by machine) are not
+generated: they are text of techniques/_docs/*.md, refreshed by the command beside them.
+"""
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+from .catalog import techniques, tomllib
+from .resources import techniques_root
+
+MARK_TECHNIQUES = "<!-- techniques -->"
+MARK_CATALOGUE = "<!-- catalogue -->"
+DOCS = Path(__file__).resolve().parents[1] / "docs" / "techniques.md"
+
+
+def _read(path: Path) -> str:
+    return path.read_text(encoding="utf-8").strip("\n") + "\n"
+
+
+def sections() -> list[dict]:
+    """The page's sections in order: slug, title, categories (sections.toml)."""
+    return tomllib.loads(_read(techniques_root() / "_docs" / "sections.toml"))["section"]
+
+
+def page() -> str:
+    """The whole of docs/techniques.md."""
+    from .cli import catalogue_markdown
+    docs = techniques_root() / "_docs"
+    cats = {c: s["slug"] for s in sections() for c in s["categories"]}
+    orphans = sorted({t.category for t in techniques().values()} - set(cats))
+    if orphans:
+        raise SystemExit(f"categories {orphans} belong to no section of {docs}/sections.toml")
+    parts = [_read(docs / "intro.md")]
+    for s in sections():
+        order = {n: i for i, n in enumerate(s.get("order", []))}
+        members = sorted((t for t in techniques().values() if t.category in s["categories"]),
+                         key=lambda t: (order.get(t.name, len(order)), tuple(t.seed_slides),
+                                        t.name))
+        text = _read(docs / f"{s['slug']}.md")
+        if MARK_TECHNIQUES not in text:
+            raise SystemExit(f"{docs / (s['slug'] + '.md')} has no {MARK_TECHNIQUES} line")
+        body = "\n".join(_read(t.folder / "doc.md") for t in members)
+        parts.append(text.replace(MARK_TECHNIQUES + "\n", body, 1))
+    out = "\n".join(parts)
+    return out.replace(MARK_CATALOGUE + "\n", catalogue_markdown().strip("\n") + "\n")
+
+
+def main(argv: list[str] | None = None) -> int:
+    argv = sys.argv[1:] if argv is None else argv
+    text = page()
+    if "--check" in argv:
+        if DOCS.read_text(encoding="utf-8") != text:
+            print(f"{DOCS} is stale: run `python -m shadergen.docgen`", file=sys.stderr)
+            return 1
+        return 0
+    from .atomic import write_text
+    write_text(DOCS, text)
+    print(f"wrote {DOCS}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

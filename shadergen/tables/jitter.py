@@ -1,0 +1,124 @@
+"""Jittering's sample tables (Drobot slides 6-13): the disc offsets and alternating patterns
+that jitter_*, shadow_dp_pcf and skin_sss_screen fold into constant arrays.
+
+Computed once per (size, kind), deterministically, rounded to float32, and read by the
+templates (through `tables.<name>`), the references and the tests alike: a table is a declared
+constant of the technique, like a parameter value.
+"""
+from __future__ import annotations
+
+import functools
+import math
+
+import numpy as np
+
+from ..target import format_float
+from . import table
+
+DISK_KINDS = ("uniform", "poisson")
+HEX_DENSITY = math.pi / (2 * math.sqrt(3))    # 0.9069: densest packing of equal discs
+
+
+def poisson_bound(n: int) -> float:
+    """Largest possible minimum distance of n points in the unit disc (disc-packing bound:
+    n discs of radius d/2 fit in the disc of radius 1 + d/2 at density <= 0.9069)."""
+    c = math.sqrt(HEX_DENSITY / n)
+    return 2 * c / (1 - c) if c < 1 else 2.0
+
+
+@functools.cache
+def _poisson(n: int) -> tuple[np.ndarray, float]:
+    """Dart throwing with a fixed seed: start at 0.8 x the packing bound and shrink the
+    distance 3 % per failed round of 4000 darts; returns (points, guaranteed min distance)."""
+    rng = np.random.default_rng(7919 + n)
+    d = 0.8 * min(poisson_bound(n), 2.0)
+    while True:
+        pts = np.zeros((n, 2))
+        count = 0
+        for _ in range(4000):
+            r, a = math.sqrt(rng.uniform()), rng.uniform(0.0, 2 * math.pi)
+            c = np.array([r * math.cos(a), r * math.sin(a)])
+            if count == 0 or np.min(np.hypot(*(c - pts[:count]).T)) >= d:
+                pts[count] = c
+                count += 1
+                if count == n:
+                    return pts, d
+        d *= 0.97
+
+
+@functools.cache
+def disk_table(n: int, kind: str) -> np.ndarray:
+    """n offsets in the unit disc, (n, 2) float32-exact float64.
+
+    uniform: Vogel's sunflower spiral, r = sqrt((i + 0.5) / n), angle = i x golden angle
+    (Vogel 1979): equal area per point, deterministic. poisson: dart throwing (_poisson),
+    every pair at least poisson_min_distance(n) apart."""
+    if kind == "uniform":
+        i = np.arange(n) + 0.5
+        r, a = np.sqrt(i / n), (np.arange(n)) * math.pi * (3 - math.sqrt(5))
+        pts = np.stack([r * np.cos(a), r * np.sin(a)], -1)
+    elif kind == "poisson":
+        pts = _poisson(n)[0]
+    else:
+        raise ValueError(f"disk kind {kind!r}: one of {DISK_KINDS}")
+    return pts.astype(np.float32).astype(np.float64)
+
+
+def poisson_min_distance(n: int) -> float:
+    """The minimum pair distance the poisson table of n points was built to keep."""
+    return _poisson(n)[1]
+
+
+def square_ring(k: int) -> np.ndarray:
+    """4k points on the boundary of the square [-0.5, 0.5]^2 at angles j * 90 / k degrees:
+    the footprint of slide 11's PCF patterns (k = 2: gPCFJitter1/2, the plus and the cross
+    of a 3x3 neighbourhood)."""
+    a = np.arange(4 * k) * (math.pi / 2) / k
+    c, s = np.cos(a), np.sin(a)
+    r = 0.5 / np.maximum(np.abs(c), np.abs(s))
+    return np.round(np.stack([r * c, r * s], -1), 12)
+
+
+@functools.cache
+def alternating_table(k: int, m: int, kind: str) -> np.ndarray:
+    """k patterns of m taps, (k, m, 2): a footprint of k*m points cut into k interleaved
+    patterns (points sorted by angle, pattern j takes ranks j, j + k, j + 2k, ...), so each
+    pattern spans every direction and the k together cover the whole footprint once.
+    kind: uniform | poisson (a disc table of k*m points) | square_ring (m = 4, slide 11)."""
+    if kind == "square_ring":
+        if m != 4:
+            raise ValueError("square_ring patterns have 4 taps (slide 11)")
+        pts = square_ring(k)
+    else:
+        pts = disk_table(k * m, kind)
+    order = np.argsort(np.arctan2(pts[:, 1], pts[:, 0]) % (2 * math.pi), kind="stable")
+    pts = pts[order]
+    return np.stack([pts[j::k] for j in range(k)]).astype(np.float32).astype(np.float64)
+
+
+def pattern_stride(k: int) -> int:
+    """Pattern of pixel (x, y) = (x + y * stride) % k: stride 1 for k <= 3 (k = 2 is slide
+    11's (x + y) % 2 checkerboard), k // 2 above, so for k = 4 every 2x2 block holds all 4."""
+    return max(1, k // 2)
+
+
+def _spell(pts) -> list[str]:
+    return [f"vec2({format_float(x + 0.0)}, {format_float(y + 0.0)})"  # + 0.0: no -0.0
+            for x, y in np.reshape(pts, (-1, 2))]
+
+
+@table("jitter_disk")
+def jitter_disk(n, kind) -> list[str]:
+    """disk_table spelled as dialect vec2 literals."""
+    return _spell(disk_table(int(n), str(kind)))
+
+
+@table("jitter_alternating")
+def jitter_alternating(k, m, kind) -> list[str]:
+    """alternating_table spelled as dialect vec2 literals, index = pattern * m + tap."""
+    return _spell(alternating_table(int(k), int(m), str(kind)))
+
+
+@table("jitter_pattern_stride")
+def jitter_pattern_stride(k) -> int:
+    return pattern_stride(int(k))
