@@ -29,8 +29,8 @@ import numpy as np
 
 from shadergen import api
 from shadergen.catalog import techniques
-from shadergen.inputs import semi_transparent as st
-from shadergen.reference.semi_transparent import bilinear_upscale
+from shadergen.inputs import semi_scene as st
+from shadergen.techniques.semi_bilateral_upscale.reference import bilinear_upscale
 from shadergen.tables.semi import LAYER_PATTERNS
 
 

@@ -27,6 +27,7 @@ from .pack import Pack, PackEntry, build_pack
 from .plan import Variant, make_plan
 from .reference import REFERENCES
 from .render import render_variant
+from .runners import BackendUnavailable, can_start
 from .target import targets
 from .validate import CaseResult, Report, run_entry, validate_case, validate_pack
 
@@ -103,13 +104,18 @@ def prepare_inputs(technique: str, inputs: dict[str, np.ndarray],
 
 
 def run_technique(technique: str, inputs: dict[str, np.ndarray] | None = None,
-                  params: dict | None = None, backend: str = "glsl",
+                  params: dict | None = None, backend: str | None = None,
                   size: tuple[int, int] | None = None, seed: int = 0,
                   device: str | None = None) -> dict[str, np.ndarray]:
-    """Generate `technique` for `backend` (a target name), run it on `inputs` (default: the
-    validation inputs at `size`) on `device` (runners.base; default: environment) and return
-    output name -> (H, W, 4) float32, row 0 = pixel y 0. Raises BackendUnavailable when the
-    backend cannot start, CompileError when it rejects the source."""
+    """Generate `technique` for `backend` (a target name; default: the first target, by name,
+    whose runner can start here), run it on `inputs` (default: the validation inputs at
+    `size`) on `device` (runners.base; default: environment) and return output name ->
+    (H, W, 4) float32, row 0 = pixel y 0. Raises BackendUnavailable when the backend cannot
+    start, CompileError when it rejects the source."""
+    if backend is None:
+        backend = next((n for n, t in sorted(targets().items()) if can_start(t.runner)), None)
+        if backend is None:
+            raise BackendUnavailable("no target's runner can start here")
     v = _variant(technique, backend, params)
     if inputs is None:
         size = tuple(size or DEFAULT_SIZE)

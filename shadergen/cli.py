@@ -463,7 +463,7 @@ def list_(as_json, markdown):
 @click.option("--values", help="Comma-separated values (default: the declared ones).")
 @click.option("--truth", type=float, help="The setting the others are measured against.")
 @click.option("--size", default="256x256", show_default=True, help="Image size WIDTHxHEIGHT.")
-@click.option("--backend", "backends", multiple=True, help="Targets to time (default: glsl, opencl).")
+@click.option("--backend", "backends", multiple=True, help="Targets to time (default: every target whose runner can start).")
 @click.option("--repeat", default=5, show_default=True, type=click.IntRange(1, 1000),
               help="Timed runs per value (the fastest counts).")
 @click.option("--json", "as_json", is_flag=True, help="Print the result as JSON.")
@@ -517,7 +517,7 @@ def precision(out_file, only):
     Every builtin of the template dialect is executed on each target over a grid of inputs
     (0, -0, denormals, 1, large, +-inf where defined) and compared with numpy float64 in ULP
     against the specifications' bounds. Exit 1 if an entry exceeds its bound without an
-    explanation (shadergen/parity.py EXPLAIN), 3 if no backend could run.
+    explanation (DEVIATIONS in targets/<t>/precision.py), 3 if no backend could run.
 
     \b
     Example:

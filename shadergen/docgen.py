@@ -21,6 +21,7 @@ from .resources import techniques_root
 
 MARK_TECHNIQUES = "<!-- techniques -->"
 MARK_CATALOGUE = "<!-- catalogue -->"
+MARK_TABLE = "<!-- section table -->"
 DOCS = Path(__file__).resolve().parents[1] / "docs" / "techniques.md"
 
 
@@ -31,6 +32,13 @@ def _read(path: Path) -> str:
 def sections() -> list[dict]:
     """The page's sections in order: slug, title, categories (sections.toml)."""
     return tomllib.loads(_read(techniques_root() / "_docs" / "sections.toml"))["section"]
+
+
+def _table(members) -> str:
+    rows = ["| technique | slot | models | what | slides |", "|---|---|---|---|---|"]
+    rows += [f"| `{t.name}` | {t.slot} | {', '.join(t.models)} | {t.title} | "
+             f"{', '.join(map(str, t.seed_slides))} |" for t in members]
+    return "\n".join(rows) + "\n"
 
 
 def page() -> str:
@@ -51,6 +59,7 @@ def page() -> str:
         if MARK_TECHNIQUES not in text:
             raise SystemExit(f"{docs / (s['slug'] + '.md')} has no {MARK_TECHNIQUES} line")
         body = "\n".join(_read(t.folder / "doc.md") for t in members)
+        text = text.replace(MARK_TABLE + "\n", _table(members), 1)
         parts.append(text.replace(MARK_TECHNIQUES + "\n", body, 1))
     out = "\n".join(parts)
     return out.replace(MARK_CATALOGUE + "\n", catalogue_markdown().strip("\n") + "\n")

@@ -3,18 +3,17 @@ over a grid of inputs (edge values included), compared with numpy float64 in ULP
 
 One table, BUILTINS, is the dialect's list of math builtins (docs/templates.md points here):
 its call spelled in the dialect, its float64 reference written from the defining formula or
-the mathematical function, the inputs where the specifications define a result, and the
-bounds the specifications promise. Each group of same-shaped builtins is one generated
-source per target (rows = builtins, columns = inputs), rendered through the target layer
-like any technique, so the suite measures exactly what templates get.
+the mathematical function, and the inputs where the specifications define a result. Each group
+of same-shaped builtins is one generated source per target (rows = builtins, columns =
+inputs), rendered through the target layer like any technique, so the suite measures exactly
+what templates get.
 
-Bounds (float32), from ../shared/TECHNIQUES.md "Precision" (GLSL 4.50 s4.7.1, which GLSL ES
-3.10 s4.5.1 repeats for highp; OpenCL C 1.2 s7.4 table 7.1, full profile):
-GLSL: a/b 2.5 ULP; exp/exp2 (3 + 2|x|) ULP; log/log2 3 ULP outside [0.5, 2], absolute 2^-21
-inside; pow inherited from exp2(y log2 x); inversesqrt 2 ULP; sqrt inherited from
-1/inversesqrt; functions defined by an equation inherit its precision; trig undefined.
-OpenCL: sqrt 3; rsqrt 2; exp/exp2/log/log2 3; pow/powr 16; sin/cos 4; tan 5; asin/acos 4;
-atan 5; atan2 6 ULP; floor/ceil/trunc/fabs/fmin/fmax exact.
+Bounds (float32) are what a specification promises, declared by the target folder that
+brings it: targets/<t>/precision.py (SPEC, TITLE, BOUNDS: builtin name -> Bound), selected by
+each target's `precision_spec` (GLSL 4.50 s4.7.1 in targets/glsl/, which GLSL ES inherits;
+OpenCL C 1.2 s7.4 in targets/opencl/). So a new specification is a new folder's table, and a
+Builtin's bounds are keyed by specification (Builtin.bounds). A target's known deviations
+from its bound (a runtime's bug the layer records) are that file's DEVIATIONS.
 
 Error measure: |result - reference| in ULPs of float32 at a *scale*: the reference itself
 for functions, the magnitude of the terms for those defined by a sum (dot, cross, mix,
@@ -26,6 +25,7 @@ Component-wise builtins run twice, as vec4 calls and as scalar calls; a row repo
 """
 from __future__ import annotations
 
+import functools
 import math
 import re
 from dataclasses import dataclass, field
@@ -97,28 +97,47 @@ UNDEFINED = Bound("undefined")
 EXACT = Bound.fixed(0)
 
 
-def _glsl_log_bound(ref_fn):
-    """GLSL log/log2: 3 ULP outside [0.5, 2]; inside, absolute 2^-21 (in ULPs of the result)."""
-    def bound(a, b, c):
-        inside = (a >= 0.5) & (a <= 2.0)
-        return np.where(inside, 2.0 ** -21 / ulp(ref_fn(a)), 3.0)
-    return bound
-
-
-def _glsl_pow_bound(a, b, c):
-    """pow inherits exp2(y log2 x): exp2 of t = y log2 x is (3 + 2|t|) ULP; t carries y times
-    log2's error (3 ULP, or 2^-21 absolute in [0.5, 2]) plus its own rounding, and an absolute
-    error d in t is a relative error d ln 2 of the result, i.e. d ln2 2^24 ULP at most."""
-    with np.errstate(all="ignore"):
-        l2 = np.log2(a)
-        t = b * l2
-        dlog = np.where((a >= 0.5) & (a <= 2.0), 2.0 ** -21, 3.0 * ulp(l2))
-        dt = np.abs(b) * dlog + 0.5 * ulp(t)
-        return 3.0 + 2.0 * np.abs(t) + dt * LN2 * 2.0 ** 24
-
-
-def _inherited(n_ulp: float, what: str) -> Bound:
+def inherited(n_ulp: float, what: str) -> Bound:
+    """The bound of a builtin defined by an equation: what its formula's roundings give."""
     return Bound(f"{n_ulp:g} ULP, inherited: {what}", lambda *args: np.float64(n_ulp))
+
+
+@dataclass(frozen=True)
+class Spec:
+    """A specification's precision promises: targets/<t>/precision.py (SPEC, TITLE, BOUNDS,
+    UNDEFINED_NOTE), for every target whose target.toml says `precision_spec = SPEC`."""
+
+    name: str
+    title: str                     # its column in docs/precision.md: "<title> bound"
+    bounds: dict[str, Bound]       # builtin name -> bound
+    undefined_note: str = ""       # why it leaves builtins undefined, and what that means
+
+
+@functools.cache
+def specs() -> dict[str, Spec]:
+    """Every specification a target folder declares (precision.py with SPEC), by name."""
+    import importlib
+    from .resources import subfolders, targets_root
+    found: dict[str, Spec] = {}
+    for folder in subfolders(targets_root()):
+        if not (folder / "precision.py").is_file():
+            continue
+        m = importlib.import_module(f"shadergen.targets.{folder.name}.precision")
+        if not hasattr(m, "SPEC"):
+            continue
+        if m.SPEC in found:
+            raise ValueError(f"precision spec {m.SPEC!r} is declared twice (targets/"
+                             f"{folder.name}/precision.py)")
+        found[m.SPEC] = Spec(m.SPEC, m.TITLE, dict(m.BOUNDS), getattr(m, "UNDEFINED_NOTE", ""))
+    return dict(sorted(found.items()))
+
+
+def refract_bound(i, n, eta):
+    """k = 1 - eta^2 (1 - d^2) carries ~4 ULP(1) eta^2 of error (d to 1.5 ULP, squared,
+    scaled); sqrt(k) turns it into 2 eta^2 / sqrt(k) ULP; 6 ULP for the rest of the formula."""
+    d = _dot(n, i)
+    k = 1.0 - eta * eta * (1.0 - d * d)
+    return 6.0 + 2.0 * eta * eta / np.sqrt(np.abs(k))
 
 
 # ---- the dialect's builtins -----------------------------------------------------------------
@@ -129,8 +148,6 @@ class Builtin:
     shape: str                    # "s1" "s2" "s3": component-wise on vec4; "v": vec3 (geometric)
     ref: Callable                 # float64 reference (a, b, c) -> result (vec3 results: (n, 3))
     inputs: Callable              # () -> (a, b, c) float64 arrays (vec3 inputs: (n, 3))
-    glsl: Bound
-    opencl: Bound
     scale: Callable | None = None     # (a, b, c, ref) -> scale the ULP is measured at
     alternatives: Callable | None = None   # (a, b, c) -> other acceptable references
     domain: str = "all finite and infinite inputs"
@@ -142,6 +159,11 @@ class Builtin:
         if isinstance(self.inputs, tuple):          # _filtered(inputs, keep)
             object.__setattr__(self, "keep", self.inputs[1])
             object.__setattr__(self, "inputs", self.inputs[0])
+
+    @property
+    def bounds(self) -> dict[str, Bound]:
+        """Specification name (target.toml `precision_spec`) -> the bound it promises here."""
+        return {name: spec.bounds[self.name] for name, spec in specs().items()}
 
     def reference(self, a, b, c) -> np.ndarray:
         """The float64 reference, NaN outside the domain (so flushed inputs that leave the
@@ -237,14 +259,6 @@ def _refract_keep(i, n, eta):
     return np.abs(k) > 1e-3          # sqrt(k) is ill-conditioned at total internal reflection
 
 
-def _refract_bound(i, n, eta):
-    """k = 1 - eta^2 (1 - d^2) carries ~4 ULP(1) eta^2 of error (d to 1.5 ULP, squared,
-    scaled); sqrt(k) turns it into 2 eta^2 / sqrt(k) ULP; 6 ULP for the rest of the formula."""
-    d = _dot(n, i)
-    k = 1.0 - eta * eta * (1.0 - d * d)
-    return 6.0 + 2.0 * eta * eta / np.sqrt(np.abs(k))
-
-
 def _norm_inf(v):
     return np.max(np.abs(v), axis=-1)
 
@@ -254,130 +268,94 @@ _POS = lambda a, b, c: a > 0                                    # noqa: E731
 
 BUILTINS: list[Builtin] = [
     # exact in both languages
-    Builtin("abs", "abs(a)", "s1", lambda a, b, c: np.abs(a), _s(), EXACT, EXACT),
-    Builtin("sign", "sign(a)", "s1", lambda a, b, c: np.sign(a), _s(), EXACT, EXACT),
-    Builtin("floor", "floor(a)", "s1", lambda a, b, c: np.floor(a), _s(), EXACT, EXACT),
-    Builtin("ceil", "ceil(a)", "s1", lambda a, b, c: np.ceil(a), _s(), EXACT, EXACT),
-    Builtin("trunc", "trunc(a)", "s1", lambda a, b, c: np.trunc(a), _s(), EXACT, EXACT),
+    Builtin("abs", "abs(a)", "s1", lambda a, b, c: np.abs(a), _s()),
+    Builtin("sign", "sign(a)", "s1", lambda a, b, c: np.sign(a), _s()),
+    Builtin("floor", "floor(a)", "s1", lambda a, b, c: np.floor(a), _s()),
+    Builtin("ceil", "ceil(a)", "s1", lambda a, b, c: np.ceil(a), _s()),
+    Builtin("trunc", "trunc(a)", "s1", lambda a, b, c: np.trunc(a), _s()),
     Builtin("fract", "fract(a)", "s1", lambda a, b, c: a - np.floor(a),
-            _filtered(_s(), lambda a, b, c: np.isfinite(a)),
-            _inherited(0.5, "x - floor(x)"), _inherited(0.5, "x - floor(x) (sg_fract)"),
-            domain="finite x"),
-    Builtin("saturate", "saturate(a)", "s1", lambda a, b, c: np.clip(a, 0.0, 1.0), _s(),
-            EXACT, EXACT),
-    Builtin("min", "min(a, b)", "s2", lambda a, b, c: np.minimum(a, b), _s(2), EXACT, EXACT),
-    Builtin("max", "max(a, b)", "s2", lambda a, b, c: np.maximum(a, b), _s(2), EXACT, EXACT),
+            _filtered(_s(), lambda a, b, c: np.isfinite(a)), domain="finite x"),
+    Builtin("saturate", "saturate(a)", "s1", lambda a, b, c: np.clip(a, 0.0, 1.0), _s()),
+    Builtin("min", "min(a, b)", "s2", lambda a, b, c: np.minimum(a, b), _s(2)),
+    Builtin("max", "max(a, b)", "s2", lambda a, b, c: np.maximum(a, b), _s(2)),
     Builtin("clamp", "clamp(a, b, c)", "s3", lambda a, b, c: np.minimum(np.maximum(a, b), c),
-            _filtered(_s(3), lambda a, b, c: b <= c), EXACT, EXACT, domain="lo <= hi"),
-    Builtin("step", "step(a, b)", "s2", lambda a, b, c: np.where(b < a, 0.0, 1.0), _s(2),
-            EXACT, EXACT),
+            _filtered(_s(3), lambda a, b, c: b <= c), domain="lo <= hi"),
+    Builtin("step", "step(a, b)", "s2", lambda a, b, c: np.where(b < a, 0.0, 1.0), _s(2)),
     # defined by an equation: precision inherited
     Builtin("mod", "mod(a, b)", "s2", _mod_ref,
             _filtered(_s(2), lambda a, b, c: np.isfinite(a) & np.isfinite(b) & (b != 0)
                       & (np.abs(a / b) < 2.0 ** 22) & ((np.abs(a / b) >= FLT_MIN) | (a == 0))),
-            _inherited(2, "x - y floor(x/y): y q and - round once each"),
-            _inherited(2, "x - y floor(x/y) (prelude macro)"),
             scale=_MAG, alternatives=_mod_alternatives,
             domain="finite, y != 0, FLT_MIN <= |x/y| < 2^22 (a denormal quotient may flush "
                    "to 0, losing floor's -1; beyond 2^22 floor(x/y) has no fraction left)"),
     Builtin("mix", "mix(a, b, c)", "s3", lambda a, b, c: a * (1.0 - c) + b * c,
             _filtered(_s(3), lambda a, b, c: np.isfinite(a) & np.isfinite(b)
                       & (c >= 0) & (c <= 1)),
-            _inherited(3, "x(1-a) + y a, or x + (y-x) a as Mesa may lower it"),
-            _inherited(3, "x(1-a) + y a (sg_mix)"),
             scale=_MAG, domain="finite x, y; a in [0, 1]"),
     Builtin("smoothstep", "smoothstep(a, b, c)", "s3", _smoothstep_ref,
             _filtered(_s(3), lambda a, b, c: (a < b) & np.isfinite(b - a) & np.isfinite(c)
                       & ((b - a) > 1e-3 * np.maximum(np.abs(a), np.abs(b)))),
-            _inherited(16, "t = (x-e0)/(e1-e0) to 3.5 ULP, times |d/dt| <= 1.5, + roundings"),
-            _inherited(16, "the GLSL formula (sg_smoothstep); OpenCL's own: 1e-5 abs"),
             scale=lambda a, b, c, r: np.float64(1.0),
             domain="e0 < e1 finite (e1 - e0 > 1e-3 |e|: the quotient is well conditioned)"),
     # transcendental
     Builtin("sqrt", "sqrt(a)", "s1", lambda a, b, c: np.sqrt(a),
-            _filtered(_s(), lambda a, b, c: a >= 0),
-            _inherited(4.5, "1/inversesqrt(x): 2 + 2.5"), Bound.fixed(3), domain="x >= 0"),
+            _filtered(_s(), lambda a, b, c: a >= 0), domain="x >= 0"),
     Builtin("inversesqrt", "inversesqrt(a)", "s1", lambda a, b, c: 1.0 / np.sqrt(a),
-            _filtered(_s(), _POS), Bound.fixed(2), Bound.fixed(2, "2 ULP (rsqrt)"),
-            domain="x > 0"),
-    Builtin("exp", "exp(a)", "s1", lambda a, b, c: np.exp(a), _s(),
-            Bound("(3 + 2|x|) ULP", lambda a, b, c: 3 + 2 * np.abs(a)), Bound.fixed(3)),
-    Builtin("exp2", "exp2(a)", "s1", lambda a, b, c: np.exp2(a), _s(),
-            Bound("(3 + 2|x|) ULP", lambda a, b, c: 3 + 2 * np.abs(a)), Bound.fixed(3)),
+            _filtered(_s(), _POS), domain="x > 0"),
+    Builtin("exp", "exp(a)", "s1", lambda a, b, c: np.exp(a), _s()),
+    Builtin("exp2", "exp2(a)", "s1", lambda a, b, c: np.exp2(a), _s()),
     Builtin("log", "log(a)", "s1", lambda a, b, c: np.log(a), _filtered(_s(), _POS),
-            Bound("3 ULP; 2^-21 abs in [0.5, 2]", _glsl_log_bound(np.log)), Bound.fixed(3),
             domain="x > 0"),
     Builtin("log2", "log2(a)", "s1", lambda a, b, c: np.log2(a), _filtered(_s(), _POS),
-            Bound("3 ULP; 2^-21 abs in [0.5, 2]", _glsl_log_bound(np.log2)), Bound.fixed(3),
             domain="x > 0"),
     Builtin("pow", "pow(a, b)", "s2", lambda a, b, c: np.power(a, b),
             _filtered(_s(2), lambda a, b, c: ((a > 0) | ((a == 0) & (b > 0)))
                       & np.isfinite(a) & np.isfinite(b)
                       & ((a == 0) | (np.abs(b * np.log2(a)) < 126))),
-            Bound("inherited: exp2(y log2 x)", _glsl_pow_bound),
-            Bound.fixed(16, "16 ULP (powr)"),
             domain="finite; x > 0, or x = 0 and y > 0 (GLSL: undefined otherwise); "
                    "|y log2 x| < 126: a factor 4 inside the normal range, where exp2's "
                    "(3 + 2|t|) ULP may not overflow or go denormal"),
     Builtin("sin", "sin(a)", "s1", lambda a, b, c: np.sin(a), abs_where="angles",
-            inputs=_filtered(_s(), lambda a, b, c: np.isfinite(a)), glsl=UNDEFINED, opencl=Bound.fixed(4),
-            domain="finite x"),
+            inputs=_filtered(_s(), lambda a, b, c: np.isfinite(a)), domain="finite x"),
     Builtin("cos", "cos(a)", "s1", lambda a, b, c: np.cos(a), abs_where="angles",
-            inputs=_filtered(_s(), lambda a, b, c: np.isfinite(a)), glsl=UNDEFINED, opencl=Bound.fixed(4),
-            domain="finite x"),
+            inputs=_filtered(_s(), lambda a, b, c: np.isfinite(a)), domain="finite x"),
     Builtin("tan", "tan(a)", "s1", lambda a, b, c: np.tan(a), abs_where="angles",
-            inputs=_filtered(_s(), lambda a, b, c: np.isfinite(a)), glsl=UNDEFINED, opencl=Bound.fixed(5),
-            domain="finite x"),
+            inputs=_filtered(_s(), lambda a, b, c: np.isfinite(a)), domain="finite x"),
     Builtin("asin", "asin(a)", "s1", lambda a, b, c: np.arcsin(a),
-            _filtered(_s(), lambda a, b, c: np.abs(a) <= 1), UNDEFINED, Bound.fixed(4),
-            domain="|x| <= 1"),
+            _filtered(_s(), lambda a, b, c: np.abs(a) <= 1), domain="|x| <= 1"),
     Builtin("acos", "acos(a)", "s1", lambda a, b, c: np.arccos(a),
-            _filtered(_s(), lambda a, b, c: np.abs(a) <= 1), UNDEFINED, Bound.fixed(4),
-            domain="|x| <= 1"),
-    Builtin("atan", "atan(a)", "s1", lambda a, b, c: np.arctan(a), _s(), UNDEFINED,
-            Bound.fixed(5)),
+            _filtered(_s(), lambda a, b, c: np.abs(a) <= 1), domain="|x| <= 1"),
+    Builtin("atan", "atan(a)", "s1", lambda a, b, c: np.arctan(a), _s()),
     Builtin("atan2", "atan2(a, b)", "s2", lambda a, b, c: np.arctan2(a, b),
-            _filtered(_s(2), lambda a, b, c: (a != 0) | (b != 0)), UNDEFINED, Bound.fixed(6),
+            _filtered(_s(2), lambda a, b, c: (a != 0) | (b != 0)),
             domain="not both 0 (GLSL: undefined there)"),
     # geometric (vec3)
     Builtin("dot", "dot(a, b)", "v", lambda a, b, c: _dot(a, b),
             _filtered(_geom(), lambda a, b, c: 3 * _norm_inf(a) * _norm_inf(b) < FLT_MAX),
-            _inherited(3, "gamma_3: 3 roundings of sum |a_i b_i|"),
-            _inherited(3, "gamma_3: 3 roundings of sum |a_i b_i|"),
             scale=lambda a, b, c, r: _dot(np.abs(a), np.abs(b)),
             domain="vec3, 3 |a| |b| < FLT_MAX"),
     Builtin("cross", "cross(a, b)", "v", lambda a, b, c: np.cross(a, b),
             _filtered(_geom(), lambda a, b, c: 2 * _norm_inf(a) * _norm_inf(b) < FLT_MAX),
-            _inherited(2, "a_y b_z - a_z b_y, ..."), _inherited(2, "a_y b_z - a_z b_y, ..."),
             scale=lambda a, b, c, r: _norm_inf(a) * _norm_inf(b), out=3,
             domain="vec3, 2 |a| |b| < FLT_MAX"),
     Builtin("length", "length(a)", "v", lambda a, b, c: np.sqrt(_dot(a, a)),
             _filtered(_geom(), lambda a, b, c: (_dot(a, a) < FLT_MAX) & (_dot(a, a) >= FLT_MIN)),
-            _inherited(6, "sqrt(dot): dot 1.5 -> 0.75, + sqrt (4.5)"),
-            _inherited(5, "sqrt(dot): dot 1.5 -> 0.75, + sqrt (3) (sg_length)"),
             domain="vec3, FLT_MIN <= dot(x, x) < FLT_MAX (the formula over/underflows "
                    "outside, on every target)"),
     Builtin("distance", "distance(a, b)", "v", lambda a, b, c: np.sqrt(_dot(a - b, a - b)),
             _filtered(_geom(), lambda a, b, c: (_dot(a - b, a - b) < FLT_MAX)
                       & (_dot(a - b, a - b) >= FLT_MIN)),
-            _inherited(6, "length(p0 - p1)"), _inherited(5, "length(p0 - p1) (sg_distance)"),
             domain="vec3, FLT_MIN <= |p0 - p1|^2 < FLT_MAX"),
     Builtin("normalize", "normalize(a)", "v",
             lambda a, b, c: a / np.sqrt(_dot(a, a))[:, None],
             _filtered(_geom(), lambda a, b, c: (_dot(a, a) < FLT_MAX) & (_dot(a, a) > FLT_MIN)),
-            _inherited(4, "x inversesqrt(dot): 0.75 + 2 + 0.5"),
-            _inherited(4, "x rsqrt(dot): 0.75 + 2 + 0.5 (sg_normalize)"),
             scale=lambda a, b, c, r: np.float64(1.0), out=3,
             domain="vec3, FLT_MIN < dot(x, x) < FLT_MAX (zero: NaN on every target)"),
     Builtin("reflect", "reflect(a, b)", "v",
             lambda a, b, c: a - 2.0 * _dot(b, a)[:, None] * b, _geom(unit_a=True, unit_b=True),
-            _inherited(5, "I - 2 dot(N, I) N: dot 1.5, x2N 3, + 2 roundings"),
-            _inherited(5, "I - 2 dot(N, I) N (prelude macro)"),
             scale=lambda a, b, c, r: np.float64(1.0), out=3, domain="unit I, N"),
     Builtin("refract", "refract(a, b, c)", "v", _refract_ref,
             _filtered(_geom(unit_a=True, unit_b=True, eta=True), _refract_keep),
-            Bound("inherited: 6 + 2 eta^2 / sqrt(k) ULP", _refract_bound),
-            Bound("inherited: 6 + 2 eta^2 / sqrt(k) ULP (prelude)", _refract_bound),
             scale=lambda a, b, c, r: np.float64(1.0), out=3,
             domain="unit I, N; eta in [0.5, 2]; |k| > 1e-3 (sqrt(k) ill-conditioned at TIR)"),
 ]
@@ -606,44 +584,48 @@ def run_suite(target_names: list[str] | None = None, builtins: list[str] | None 
     return rows, devices
 
 
+def spec_of(target) -> Spec:
+    """The specification whose precision binds the target's language (target.toml
+    `precision_spec`)."""
+    name = target.options["precision_spec"]
+    if name not in specs():
+        raise KeyError(f"target {target.name}: precision_spec {name!r} is declared by no "
+                       f"targets/*/precision.py (have: {', '.join(specs())})")
+    return specs()[name]
+
+
 def _bound_for(b: Builtin, target) -> Bound:
     """The bound of the specification the target's language follows (target.toml)."""
-    return {"glsl": b.glsl, "opencl": b.opencl}[target.options["precision_spec"]]
+    return spec_of(target).bounds[b.name]
 
 
 # ---- deviations and what the layer does about them --------------------------------------------
-_POCL_VECTOR_TRIG = (
-    "PoCL's float4 sin/cos/tan (SLEEF) switch the whole vector to the huge-argument reduction "
-    "when one lane has |x| >= ~1e20, and then return garbage for tiny lanes (sin(1e-30) = "
-    "0.0099, cos(FLT_MIN) = 0.99997); scalar calls and vectors without a huge lane are "
-    "correct. Shading angles are far below 1e20, so the layer only records it: the worst "
-    "case is an input grid that mixes 1e20 and 1e-30 in one vec4.")
-# (builtin, target, form) -> why it exceeds its bound and what the layer does about it
-EXPLAIN: dict[tuple[str, str, str], str] = {
-    ("sin", "opencl", "vec4"): _POCL_VECTOR_TRIG,
-    ("cos", "opencl", "vec4"): _POCL_VECTOR_TRIG,
-    ("tan", "opencl", "vec4"): _POCL_VECTOR_TRIG,
-}
+def deviations(target) -> dict[tuple[str, str], str]:
+    """(builtin, form) -> why the target exceeds its bound there and what the layer does
+    about it: DEVIATIONS of the target's precision.py (its own folder's or an ancestor's)."""
+    import importlib
+    module = target.module("precision")
+    return getattr(importlib.import_module(module), "DEVIATIONS", {}) if module else {}
 
 
 def explanations(row: Row, target_name: str) -> list[str] | None:
     """The notes covering every form of row that exceeds its bound on target, or None
     when some form's excess is unexplained."""
+    known = deviations(_target(target_name))
     out = []
     for form, n in row.over_by_form.get(target_name, {}).items():
         if n:
-            why = EXPLAIN.get((row.builtin.name, target_name, form))
+            why = known.get((row.builtin.name, form))
             if why is None:
                 return None
             out.append(why)
     return out
-# GLSL promises nothing for these: the measured figures are the budget a template must carry.
-UNDEFINED_NOTE = (
-    "GLSL specifies no precision (s4.7.1: 'undefined'); the figure is llvmpipe's, and the "
-    "absolute error column is what a technique's tolerance must budget for on GLSL. The layer "
-    "adds no wrapper: a portable replacement would be slower everywhere for no gain on GPUs, "
-    "whose trig is no better specified. (tan's absolute error near its poles, where the "
-    "value is huge, says nothing about its accuracy.)")
+
+
+def undefined_labels() -> dict[str, str]:
+    """Spec name -> the label of its note on undefined precision ("U", then "U2", ...)."""
+    named = [n for n, s in specs().items() if s.undefined_note]
+    return {n: "U" if i == 0 else f"U{i + 1}" for i, n in enumerate(named)}
 
 
 def status(row: Row, target_name: str) -> str:
@@ -737,6 +719,41 @@ def measure_denormals(target) -> dict:
 BEGIN, END = "<!-- parity:begin (generated by `shadergen precision`) -->", "<!-- parity:end -->"
 
 
+def _markdown_row(r: Row, ran: list[str], notes: list[str]) -> str:
+    """One builtin's line of the table; the notes its status cites are appended to `notes`."""
+    from .target import targets
+    b = r.builtin
+    cells = []
+    for t in ran:
+        c = _fmt_ulp(r.max_ulp[t])
+        f = r.by_form.get(t, {})
+        if len(f) > 1 and abs(f["vec4"] - f["scalar"]) > max(1.0, 0.5 * min(f.values())):
+            c += f" ({'; '.join(f'{k}: {_fmt_ulp(v)}' for k, v in f.items())})"
+        if _bound_for(b, targets()[t]).ulp is None:
+            c += f" (abs {r.max_abs[t]:.2g}{', |x| <= 100' if b.abs_where else ''})"
+        cells.append(c)
+    st = sorted({status(r, t) for t in ran})
+    marks = []
+    for t in ran:
+        if status(r, t) == "explained":
+            for why in explanations(r, t):
+                if why not in notes:
+                    notes.append(why)
+                marks.append(f"note {notes.index(why) + 1}")
+    labels = undefined_labels()
+    for t in ran:
+        if status(r, t) == "no bound":
+            spec = spec_of(targets()[t])
+            label = f" (note {labels[spec.name]})" if spec.name in labels else ""
+            marks.append(f"{spec.title}: no bound{label}")
+    stxt = ", ".join(s for s in st if s not in ("no bound",)) or "-"
+    if marks:
+        stxt += "; " + ", ".join(dict.fromkeys(marks))
+    bounds = [bd.text for bd in b.bounds.values()]
+    return "| " + " | ".join(_cell(x) for x in [f"`{b.call}`", b.domain, str(r.n), *cells,
+                                                 *bounds, stxt]) + " |"
+
+
 def markdown(rows: list[Row], devices: dict[str, str], measured: dict[str, dict]) -> str:
     """The generated block of docs/precision.md."""
     from .target import targets
@@ -745,39 +762,16 @@ def markdown(rows: list[Row], devices: dict[str, str], measured: dict[str, dict]
     out = [BEGIN, "", "Measured on:", ""]
     out += [f"- `{t}`: {devices[t]}" for t in tn]
     out += ["", "| function | domain scored | inputs | " +
-            " | ".join(f"{t} max ULP" for t in ran) + " | GLSL bound | OpenCL bound | status |",
-            "|---|---|---|" + "---|" * len(ran) + "---|---|---|"]
-    notes = []
-    for r in rows:
-        b = r.builtin
-        cells = []
-        for t in ran:
-            c = _fmt_ulp(r.max_ulp[t])
-            f = r.by_form.get(t, {})
-            if len(f) > 1 and abs(f["vec4"] - f["scalar"]) > max(1.0, 0.5 * min(f.values())):
-                c += f" ({'; '.join(f'{k}: {_fmt_ulp(v)}' for k, v in f.items())})"
-            if _bound_for(b, targets()[t]).ulp is None:
-                c += f" (abs {r.max_abs[t]:.2g}{', |x| <= 100' if b.abs_where else ''})"
-            cells.append(c)
-        st = sorted({status(r, t) for t in ran})
-        marks = []
-        for t in ran:
-            if status(r, t) == "explained":
-                for why in explanations(r, t):
-                    if why not in notes:
-                        notes.append(why)
-                    marks.append(f"note {notes.index(why) + 1}")
-        if "no bound" in st:
-            marks.append("GLSL: no bound (note U)")
-        stxt = ", ".join(s for s in st if s not in ("no bound",)) or "-"
-        if marks:
-            stxt += "; " + ", ".join(dict.fromkeys(marks))
-        out.append("| " + " | ".join(_cell(x) for x in [f"`{b.call}`", b.domain, str(r.n),
-                                                          *cells, b.glsl.text, b.opencl.text,
-                                                          stxt]) + " |")
+            " | ".join([f"{t} max ULP" for t in ran] +
+                       [f"{s.title} bound" for s in specs().values()]) + " | status |",
+            "|---|---|---|" + "---|" * (len(ran) + len(specs())) + "---|"]
+    notes: list[str] = []
+    out += [_markdown_row(r, ran, notes) for r in rows]
     out += ["", "Notes:", ""]
     out += [f"{i}. {n}" for i, n in enumerate(notes, 1)]
-    out += [f"- U. {UNDEFINED_NOTE}", ""]
+    labels = undefined_labels()
+    out += [f"- {labels[n]}. {s.undefined_note}" for n, s in specs().items() if n in labels]
+    out += [""]
     if measured:
         out += ["Measured conventions:", "",
                 "| target | bilinear weight error (texel steps) | weight bits | denormals kept: "

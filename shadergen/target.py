@@ -1,11 +1,20 @@
-"""A code-generation target: one folder under targets/ (target.toml, prelude.j2, entry.j2).
+"""A code-generation target: one folder under targets/ (target.toml, templates, Python).
 
 Everything that differs between shading languages lives in that folder: type names, literal
-spelling, the prelude that maps the technique dialect's names, and the entry-point wrapper.
-This class only reads the folder; it knows no language by name.
+spelling, the prelude that maps the technique dialect's names, the entry-point wrappers, the
+runner that executes its sources (runner.py), its strict checker (strict.py), its reserved
+words and its precision bounds (precision.py). This module only reads the folders; it knows
+no language by name.
+
+A target may derive from another (MaterialX's `<targetdef name="genmsl" inherit="genglsl"/>`):
+`inherit = "glsl"` in target.toml puts the parent's declaration under the child's (tables
+merged key by key, the child's keys winning; lists replaced, except the reserved words and
+patterns, which add up along the chain), and every template or Python file the child's folder
+lacks is taken from the nearest ancestor's folder. A derived target holds only what differs.
 """
 from __future__ import annotations
 
+import copy
 import functools
 import re
 from dataclasses import dataclass
@@ -56,10 +65,30 @@ class Target:
     runner: str
     folder: Path
     options: dict
+    inherit: str | None = None    # the parent target's name (target.toml `inherit`)
+    folders: tuple[Path, ...] = ()   # where its files are looked up: own folder, then ancestors'
+
+    @property
+    def lineage(self) -> tuple[Path, ...]:
+        return self.folders or (self.folder,)
+
+    def file(self, name: str) -> Path:
+        """`name` from this target's folder, else from the nearest ancestor's folder that holds
+        it (a derived target holds only the files that differ); this folder's path if none."""
+        for folder in self.lineage:
+            if (folder / name).is_file():
+                return folder / name
+        return self.folder / name
+
+    def module(self, name: str) -> str | None:
+        """The import name of the Python file `name`.py this target uses (its own or the
+        nearest ancestor's: e.g. glsl_es's strict checker is glsl's), or None if none has it."""
+        path = self.file(f"{name}.py")
+        return f"shadergen.targets.{path.parent.name}.{name}" if path.is_file() else None
 
     @property
     def prelude_path(self) -> Path:
-        return self.folder / "prelude.j2"
+        return self.file("prelude.j2")
 
     @property
     def entry_path(self) -> Path:
@@ -79,12 +108,12 @@ class Target:
     def entry_path_for(self, stage: str | None) -> Path:
         """The entry wrapper of `stage` (target.toml [entries]; default stage: entry.j2)."""
         if stage in (None, self.stage):
-            return self.folder / "entry.j2"
+            return self.file("entry.j2")
         entries = self.options.get("entries", {})
         if stage not in entries:
             raise KeyError(f"target {self.name} has no {stage!r} entry point "
                            f"(stages: {', '.join(self.stages)})")
-        return self.folder / entries[stage]
+        return self.file(entries[stage])
 
     def literal(self, value, type_: str) -> str:
         """A constant folded into source, spelled in the technique dialect (pre-suffixing)."""
@@ -140,19 +169,64 @@ class Target:
         return source
 
 
-@functools.cache
-def targets() -> dict[str, Target]:
+# Lists that a derived target extends instead of replacing (its additions only).
+ADDITIVE = ("reserved", "reserved_patterns")
+# Keys that describe one folder and are never inherited.
+OWN = ("name", "inherit")
+
+
+def merge(parent: dict, child: dict) -> dict:
+    """The child's declaration over its parent's: tables merged key by key (the child's keys
+    win), lists and values replaced, except ADDITIVE lists (the parent's, then the child's)."""
+    out = {k: v for k, v in parent.items() if k not in OWN}
+    for k, v in child.items():
+        if isinstance(v, dict) and isinstance(out.get(k), dict):
+            out[k] = merge(out[k], v)
+        elif k in ADDITIVE and isinstance(out.get(k), list):
+            out[k] = out[k] + [x for x in v if x not in out[k]]
+        else:
+            out[k] = v
+    return out
+
+
+def _declarations() -> dict[str, tuple[Path, dict]]:
+    """Target name -> (its folder, its target.toml as written)."""
     found = {}
     for folder in subfolders(targets_root()):
-        if not (folder / "target.toml").is_file():
-            continue
-        data = tomllib.loads((folder / "target.toml").read_text(encoding="utf-8"))
+        if (folder / "target.toml").is_file():
+            data = tomllib.loads((folder / "target.toml").read_text(encoding="utf-8"))
+            found[data["name"]] = (folder, data)
+    return found
+
+
+def _resolve(name: str, declared: dict, chain: tuple[str, ...] = ()) -> tuple[dict, tuple]:
+    """(the merged declaration of `name`, the folders of its lineage, own first)."""
+    if name in chain:
+        raise ValueError(f"targets inherit in a cycle: {' -> '.join(chain + (name,))}")
+    folder, data = declared[name]
+    parent = data.get("inherit")
+    if parent is None:
+        return copy.deepcopy(data), (folder,)
+    if parent not in declared:
+        raise ValueError(f"target {name} inherits {parent!r}, which no targets/*/target.toml "
+                         f"declares")
+    base, folders = _resolve(parent, declared, chain + (name,))
+    return merge(base, copy.deepcopy(data)), (folder,) + folders
+
+
+@functools.cache
+def targets() -> dict[str, Target]:
+    """Every target folder under targets/, inheritance resolved."""
+    declared = _declarations()
+    found = {}
+    for name in declared:
+        data, folders = _resolve(name, declared)
         known = {"name", "language", "stage", "file_ext", "float_suffix", "types", "rename",
-                 "runner"}
-        found[data["name"]] = Target(
-            name=data["name"], language=data["language"], stage=data["stage"],
+                 "runner", "inherit"}
+        found[name] = Target(
+            name=name, language=data["language"], stage=data["stage"],
             file_ext=data["file_ext"], float_suffix=data.get("float_suffix", ""),
             types=data["types"], rename=data.get("rename", {}), runner=data["runner"],
-            folder=folder,
+            folder=folders[0], inherit=declared[name][1].get("inherit"), folders=folders,
             options={k: v for k, v in data.items() if k not in known})
     return found

@@ -1,7 +1,10 @@
 """Helpers for tests of techniques and targets, shadergen's own and a studio's: a backend that
 cannot start makes the test *skip* with the reason, never pass silently.
 
-    from shadergen.testing import require_runner
+    from shadergen.testing import runner_for, every_target
+    @pytest.mark.parametrize("target", every_target())
+    def test_x(target):
+        runner = runner_for(target)
 """
 from __future__ import annotations
 
@@ -17,23 +20,123 @@ EXAMPLES = ROOT / "examples"
 
 
 def require_runner(name: str):
-    """The runner `name`, or pytest.skip('skipped: <why>') when it cannot start here."""
+    """The runner `name` (a target.toml `runner`), or pytest.skip('skipped: <why>') when it
+    cannot start here."""
     try:
         return get_runner(name)
     except BackendUnavailable as e:
         pytest.skip(f"{name} backend unavailable: {e}")
 
 
-@pytest.fixture
-def glsl_runner():
-    return require_runner("glsl")
+def runner_for(target):
+    """The runner of `target` (a Target or a target name), or pytest.skip with the reason."""
+    from .target import targets
+    t = targets()[target] if isinstance(target, str) else target
+    return require_runner(t.runner)
 
 
-@pytest.fixture
-def opencl_runner():
-    return require_runner("opencl")
+def every_target() -> list[str]:
+    """Every target's name (sorted): what a test covering every backend parametrizes over."""
+    from .target import targets
+    return sorted(targets())
 
 
-@pytest.fixture
-def both_runners():
-    return require_runner("glsl"), require_runner("opencl")
+def strict_or_skip(fn, *args):
+    """Run a strict check (shadergen.strict), skipping with the reason when its tool is
+    missing here."""
+    from .strict import ToolMissing
+    try:
+        return fn(*args)
+    except ToolMissing as e:
+        pytest.skip(str(e))
+
+
+def planted_strict_failure(target: str, body: str, functions: str = "") -> str:
+    """The strict check's log for a dialect body that must fail on `target` (asserted)."""
+    from .render import render_source
+    from .strict import check_source
+    from .target import targets
+    t = targets()[target]
+    src = render_source(t, body, "sg_planted", textures=["tex"], outputs=["out"],
+                        functions=functions)
+    r = strict_or_skip(check_source, t, src, "planted")
+    assert not r.ok, f"planted error passed {target}'s strict check"
+    return r.log
+
+
+def row(*columns):
+    """A 1-row texture: column i holds the vec4 columns[i] (short tuples padded with 0)."""
+    import numpy as np
+    a = np.zeros((1, len(columns), 4), np.float32)
+    for i, c in enumerate(columns):
+        a[0, i, :len(c)] = c
+    return a
+
+
+def run_body(target: str, body: str, textures: dict, size=None, filters=None, stage=None,
+             functions: str = ""):
+    """Execute a dialect body on `target` exactly as a technique is rendered (prelude,
+    [rename], entry point, literal suffixes); returns output r as (H, W, 4) float32."""
+    import numpy as np
+    from .render import render_source
+    from .runners.base import RunRequest
+    from .target import targets
+    t = targets()[target]
+    runner = runner_for(t)
+    textures = {k: np.ascontiguousarray(v, np.float32) for k, v in textures.items()}
+    if size is None:
+        first = next(iter(textures.values()))
+        size = (first.shape[1], first.shape[0])
+    src = render_source(t, body, "sg_test", textures=list(textures), outputs=["r"],
+                        functions=functions, stage=stage)
+    req = RunRequest(src, "sg_test", size, textures, filters=filters or {}, outputs=["r"],
+                     options=list(t.options.get("build_options", [])), stage=stage or t.stage)
+    return runner.run(req)["r"]
+
+
+# ---- the conventions every runner follows (a target's test_runner.py checks its own) -------
+# Odd, not square, not a multiple of a work-group size.
+CONVENTION_SIZE = (13, 7)
+
+
+def convention_request(source: str, stage: str = ""):
+    """A request for a hand-written probe `source` of the runner conventions: inputs `inp`
+    (nearest) and `lin` (linear, values on a 1/64 grid so half-texel weights are exact),
+    uniform u_gain = 2, outputs a, b, c (entry `k` where the language names one). The probe
+    computes a = inp at the pixel * u_gain; b = lin sampled at uv = (pixel + (1, 0.5)) / size,
+    half a texel right of the centre; c = (inp at pixel + (3, 0) clamped to the edge, x, y, 1)."""
+    import numpy as np
+    from .runners.base import RunRequest
+    w, h = CONVENTION_SIZE
+    rng = np.random.default_rng(7)
+    inp = rng.uniform(0, 1, (h, w, 4)).astype(np.float32)
+    lin = np.round(rng.uniform(0, 1, (h, w, 4)) * 64).astype(np.float32) / 64
+    return RunRequest(source=source, entry="k", size=(w, h), textures={"inp": inp, "lin": lin},
+                      filters={"inp": "nearest", "lin": "linear"},
+                      uniforms={"u_gain": ("float", 2.0)}, outputs=["a", "b", "c"],
+                      stage=stage)
+
+
+def convention_expected(req) -> dict:
+    """What every runner must return for convention_request(): row 0 = pixel y 0, texel
+    centres at +0.5, clamp to edge, bilinear between x and x + 1."""
+    import numpy as np
+    w, h = req.size
+    inp, lin = req.textures["inp"], req.textures["lin"]
+    xs = np.arange(w)
+    right = np.minimum(xs + 1, w - 1)
+    ys, xx = np.mgrid[0:h, 0:w]
+    return {"a": inp * 2.0, "b": 0.5 * (lin + lin[:, right]),
+            "c": np.stack([inp[:, np.minimum(xs + 3, w - 1), 0], xx, ys, np.ones_like(xx)], -1)}
+
+
+def assert_conventions(out: dict, req) -> None:
+    """`out` (a runner's result for convention_request) follows the conventions: nearest and
+    coordinates exact; bilinear within 1/256 (8-bit fixed-point weights on some hardware,
+    exact on llvmpipe and PoCL at a half-texel)."""
+    import numpy as np
+    w, h = req.size
+    exp = convention_expected(req)
+    for o in "abc":
+        assert out[o].shape == (h, w, 4) and out[o].dtype == np.float32
+        np.testing.assert_allclose(out[o], exp[o], atol=1 / 256 if o == "b" else 0, err_msg=o)

@@ -4,7 +4,8 @@ A knob is a parameter declared under [quality.<param>] in technique.toml (the va
 trying and the `truth` setting the others are measured against). For each value the technique
 is generated and run on every backend on the validation inputs, timed over repeated runs, and
 its output compared with the float64 reference at the truth setting: the error a user accepts
-for the time saved. The reference at the same value is compared too, so the algorithmic error
+for the time saved. By default every target whose runner can start here is timed (the others
+are listed as skipped, with the reason). The reference at the same value is compared too, so the algorithmic error
 (fewer taps) and the backend's arithmetic error show apart.
 """
 from __future__ import annotations
@@ -17,6 +18,7 @@ from .metrics import Metrics, compare
 from .reference import REFERENCES
 from .render import render_variant
 from .runners import BackendUnavailable, get_runner
+from .target import targets
 from .validate import request_for
 
 
@@ -84,7 +86,7 @@ def tune(technique: str, knob: str | None = None, values: list | None = None,
         why = p.problem(v)
         if why:
             raise fail(f"{technique}: {why}", code="E-type")
-    names = backends or ["glsl", "opencl"]
+    names = backends or sorted(targets())     # those whose runner cannot start: skipped
     inputs = api.default_inputs(technique, size, seed)
     defaults = {n: x.default for n, x in t.params.items()}
     truth_ref = REFERENCES[technique](inputs, defaults | {knob: truth})

@@ -1,22 +1,24 @@
 """The builtin parity suite: every dialect builtin on every backend, within its specification's
-bound or explained; the suite catches a wrong mapping; docs/precision.md carries the table."""
+bound or explained; docs/precision.md carries the table. The bounds are declared by the
+target folders (targets/<t>/precision.py), keyed by specification; a target's own checks
+(its mappings caught by the suite, its runtime's recorded deviations) are in its folder."""
 from __future__ import annotations
 
-import dataclasses
 import math
 
 import numpy as np
 import pytest
 
-from shadergen.testing import ROOT, require_runner
+from shadergen.testing import ROOT, every_target
 from shadergen import parity
+from shadergen.runners import runnable_targets
 from shadergen.target import targets
 
 
 @pytest.fixture(scope="module")
 def suite():
-    for name in ("glsl", "opencl"):
-        require_runner(targets()[name].runner)
+    if not runnable_targets():
+        pytest.skip("no target's runner can start here")
     return parity.run_suite()
 
 
@@ -26,16 +28,29 @@ def test_every_builtin_is_within_its_bound_or_explained(suite):
     assert parity.violations(rows) == []
     for r in rows:
         assert r.n >= 50, f"{r.builtin.name}: only {r.n} inputs scored"
-        for t in ("glsl", "opencl"):
+        for t in runnable_targets():
             assert t in r.max_ulp, f"{r.builtin.name} did not run on {t}"
 
 
-def test_glsl_es_matches_desktop_glsl_on_the_same_driver(suite):
-    rows, devices = suite
-    if "glsl_es" not in rows[0].max_ulp:
-        pytest.skip(f"glsl_es: {devices.get('glsl_es')}")
-    for r in rows:
-        assert r.max_ulp["glsl_es"] == r.max_ulp["glsl"], r.builtin.name
+def test_every_specification_bounds_every_builtin():
+    assert parity.specs(), "no targets/*/precision.py declares a specification"
+    for name, spec in parity.specs().items():
+        assert spec.name == name and spec.title
+        assert set(spec.bounds) == set(parity.BY_NAME), name
+        assert all(isinstance(b, parity.Bound) for b in spec.bounds.values()), name
+    for b in parity.BUILTINS:
+        assert set(b.bounds) == set(parity.specs()), b.name
+
+
+@pytest.mark.parametrize("target", every_target())
+def test_every_target_is_bound_by_a_declared_specification(target):
+    t = targets()[target]
+    spec = parity.spec_of(t)
+    assert spec.name == t.options["precision_spec"]
+    for b in parity.BUILTINS:
+        assert parity._bound_for(b, t) is b.bounds[spec.name] is spec.bounds[b.name]
+    for (builtin, form), why in parity.deviations(t).items():
+        assert builtin in parity.BY_NAME and form in ("vec4", "scalar", "vec3") and why
 
 
 def test_the_grid_holds_the_edge_values():
@@ -53,21 +68,10 @@ def test_the_grid_holds_the_edge_values():
 
 def test_exact_rows_really_are_exact(suite):
     rows, _ = suite
-    for r in rows:
-        if r.builtin.glsl is parity.EXACT:
-            assert all(v == 0 for v in r.max_ulp.values()), (r.builtin.name, r.max_ulp)
-
-
-@pytest.mark.parametrize("rename,builtin", [({"mod": "fmod"}, "mod"),          # truncated
-                                            ({"atan2": "atan2pi"}, "atan2"),   # in half-turns
-                                            ({"inversesqrt": "sqrt"}, "inversesqrt")])
-def test_the_suite_catches_a_wrong_mapping(rename, builtin):
-    require_runner("opencl")
-    cl = targets()["opencl"]
-    planted = dataclasses.replace(cl, rename={**cl.rename, **rename})
-    rows, _ = parity.run_suite(["opencl"], [builtin], override={"opencl": planted})
-    bad = parity.violations(rows)
-    assert len(bad) == 1 and bad[0].startswith(f"{builtin} on opencl"), bad
+    exact = [r for r in rows if all(bd is parity.EXACT for bd in r.builtin.bounds.values())]
+    assert len(exact) >= 10
+    for r in exact:
+        assert all(v == 0 for v in r.max_ulp.values()), (r.builtin.name, r.max_ulp)
 
 
 def test_score_counts_flushed_denormals_and_overflow_as_exact():
@@ -88,20 +92,24 @@ def test_precision_doc_holds_the_table_and_the_command():
     block = doc.split(parity.BEGIN, 1)[1].split(parity.END, 1)[0]
     for b in parity.BUILTINS:
         assert f"| `{b.call}` |" in block, f"docs/precision.md lacks {b.name}: rerun the command"
+    for spec in parity.specs().values():
+        assert f"| {spec.title} bound |" in block
     assert "VIOLATION" not in block
 
 
 def test_precision_command_replaces_only_the_generated_block(tmp_path):
     from click.testing import CliRunner
     from shadergen.cli import main
-    require_runner("opencl")
+    if not runnable_targets():
+        pytest.skip("no target's runner can start here")
+    name = runnable_targets()[-1]
     doc = tmp_path / "p.md"
     doc.write_text(f"# Title\nhand text\n{parity.BEGIN}\nold table\n{parity.END}\ntail\n")
-    r = CliRunner().invoke(main, ["precision", "--out", str(doc), "--target", "opencl"])
+    r = CliRunner().invoke(main, ["precision", "--out", str(doc), "--target", name])
     assert r.exit_code == 0, r.output
     text = doc.read_text()
     assert text.startswith("# Title\nhand text\n") and text.endswith(f"{parity.END}\ntail\n")
-    assert "old table" not in text and "| `abs(a)` |" in text and "opencl max ULP" in text
+    assert "old table" not in text and "| `abs(a)` |" in text and f"{name} max ULP" in text
 
 
 def test_precision_command_rejects_an_unknown_target():
@@ -109,13 +117,3 @@ def test_precision_command_rejects_an_unknown_target():
     from shadergen.cli import main
     r = CliRunner().invoke(main, ["precision", "--target", "metal"])
     assert r.exit_code == 2 and "unknown target" in r.output
-
-
-def test_an_explanation_covers_only_the_form_it_names():
-    row = parity.Row(parity.BY_NAME["sin"], n=1, max_ulp={"opencl": 1e9}, over={"opencl": 2},
-                     worst={"opencl": (0.0, 0.0, 0.0, 1.0, 0.0)},
-                     over_by_form={"opencl": {"vec4": 1, "scalar": 0}})
-    assert parity.status(row, "opencl") == "explained"
-    row.over_by_form["opencl"]["scalar"] = 1          # PoCL's note is about vec4 calls only
-    assert parity.status(row, "opencl") == "VIOLATION"
-    assert parity.violations([row])[0].startswith("sin on opencl")

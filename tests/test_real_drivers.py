@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 from click.testing import CliRunner
 
-from shadergen.testing import require_runner
+from shadergen.testing import every_target, runner_for
 from shadergen.catalog import techniques
 from shadergen.cli import main
 from shadergen.ir import ParamValue
@@ -39,15 +39,16 @@ def test_subtexel_bits_tells_float_weights_from_quantized_ones():
     assert subtexel_bits(f, np.floor(f * 16) / 16) == 4
 
 
-@pytest.mark.parametrize("runner", ["glsl", "opencl"])
-def test_the_cpu_backends_filter_with_float_weights(runner):
-    # why their hardware form is gated at the technique's tolerance (validate._run_backend)
-    assert require_runner(runner).subtexel_bits() is None
+@pytest.mark.parametrize("target", every_target())
+def test_the_cpu_backends_filter_with_float_weights(target):
+    # why their hardware form is gated at the technique's tolerance (validate._run_backend):
+    # llvmpipe and PoCL, the backends here (a GPU quantizes: 8 bits on NVIDIA)
+    assert runner_for(target).subtexel_bits() is None
 
 
-@pytest.mark.parametrize("target", ["glsl", "glsl_es", "opencl"])
+@pytest.mark.parametrize("target", every_target())
 def test_a_planted_syntax_error_shows_the_compilers_own_message(tmp_path, target):
-    require_runner(targets()[target].runner)
+    runner_for(target)
     clean = _entry("skin_oily_blinn_phong", target)
     dest = write_pack(Pack("broken", SIZE, [clean]), tmp_path / "broken")
     source = clean.source.replace("sg_out_specular = ", "sg_out_specular = undeclared_name + ", 1)
@@ -62,18 +63,19 @@ def test_a_planted_syntax_error_shows_the_compilers_own_message(tmp_path, target
     assert "BUILD_PROGRAM_FAILURE" not in text
 
 
-def test_a_technique_calls_the_linear_filter_exactly_when_it_declares_a_linear_input():
+@pytest.mark.parametrize("target", every_target())
+def test_a_technique_calls_the_linear_filter_exactly_when_it_declares_a_linear_input(target):
     # filters_linearly decides whether validation runs both forms: it must match the code
     for name, t in techniques().items():
-        body, functions = technique_text(_entry(name, "glsl").variant)
+        body, functions = technique_text(_entry(name, target).variant)
         assert ("sample_linear(" in body + functions) == t.filters_linearly, name
     assert len(LINEAR) >= 10
 
 
-def _perturb_hardware(monkeypatch, bits):
-    """The runner's hardware filter made coarse (+2e-2 on every output) and reported as
-    `bits` sub-texel bits; its exact form (SG_EXACT_FILTERING) stays as it is."""
-    runner = require_runner("glsl")
+def _perturb_hardware(monkeypatch, target, bits):
+    """The target's runner's hardware filter made coarse (+2e-2 on every output) and reported
+    as `bits` sub-texel bits; its exact form (SG_EXACT_FILTERING) stays as it is."""
+    runner = runner_for(target)
     cls = type(runner)
     real_run = cls.run
 
@@ -86,9 +88,11 @@ def _perturb_hardware(monkeypatch, bits):
     monkeypatch.setattr(Runner, "subtexel_bits", lambda self: bits)
 
 
-def test_a_quantizing_device_is_judged_on_the_exact_form_and_its_filter_measured(monkeypatch):
-    _perturb_hardware(monkeypatch, 8)
-    report = validate_pack(Pack("hw", SIZE, [_entry("jitter_disk_blur", "glsl")]), SIZE)
+@pytest.mark.parametrize("target", every_target())
+def test_a_quantizing_device_is_judged_on_the_exact_form_and_its_filter_measured(monkeypatch,
+                                                                                 target):
+    _perturb_hardware(monkeypatch, target, 8)
+    report = validate_pack(Pack("hw", SIZE, [_entry("jitter_disk_blur", target)]), SIZE)
     b = report.cases[0].backends[0]
     assert report.ok and b.status == "ok" and b.subtexel_bits == 8
     assert all(m.ok for m in b.metrics.values())
@@ -97,17 +101,18 @@ def test_a_quantizing_device_is_judged_on_the_exact_form_and_its_filter_measured
     assert b.to_json()["hardware_filter"]["gated"] is False
 
 
-def test_a_float_filtering_device_gates_the_hardware_form_too(monkeypatch):
-    _perturb_hardware(monkeypatch, None)
-    report = validate_pack(Pack("hw", SIZE, [_entry("jitter_disk_blur", "glsl")]), SIZE)
+@pytest.mark.parametrize("target", every_target())
+def test_a_float_filtering_device_gates_the_hardware_form_too(monkeypatch, target):
+    _perturb_hardware(monkeypatch, target, None)
+    report = validate_pack(Pack("hw", SIZE, [_entry("jitter_disk_blur", target)]), SIZE)
     b = report.cases[0].backends[0]
     assert not report.ok and b.status == "fail"
     assert any("hardware filter" in f for f in report.failures)
 
 
-@pytest.mark.parametrize("target", ["glsl", "glsl_es", "opencl"])
+@pytest.mark.parametrize("target", every_target())
 def test_the_exact_form_is_what_validation_gates_for_every_linear_technique(target):
-    require_runner(targets()[target].runner)
+    runner_for(target)
     entries = [_entry(n, target) for n in LINEAR]
     for e in entries:
         assert EXACT_FILTERING in e.source     # one file, both forms

@@ -1,11 +1,11 @@
-"""The GLSL compute path on the whole catalogue: every technique's body wrapped in the
-target's compute entry point validates against its reference, and agrees with the fragment
-pass, on every target that has a compute stage (targets/<t>/target.toml [entries])."""
+"""The compute path on the whole catalogue: every technique's body wrapped in the target's
+compute entry point validates against its reference, and agrees with the fragment pass, on
+every target that has a compute stage (targets/<t>/target.toml [entries])."""
 from __future__ import annotations
 
 import pytest
 
-from shadergen.testing import require_runner
+from shadergen.testing import runner_for
 from shadergen.catalog import techniques
 from shadergen.ir import ParamValue
 from shadergen.metrics import compare_pair
@@ -13,7 +13,7 @@ from shadergen.pack import Pack, PackEntry
 from shadergen.plan import Variant, uniform_name
 from shadergen.render import render_source, render_variant, technique_text
 from shadergen.runners import RUNNERS
-from shadergen.runners.glsl import compute_local_size
+from shadergen.targets.glsl.runner import compute_local_size
 from shadergen.target import targets
 from shadergen.validate import validate_pack
 
@@ -32,7 +32,7 @@ def _variant(technique, target) -> Variant:
 
 @pytest.mark.parametrize("technique,target", CASES)
 def test_compute_pass_validates_and_matches_the_fragment_pass(technique, target):
-    require_runner(targets()[target].runner)
+    runner_for(target)
     v = _variant(technique, target)
     body, functions = technique_text(v)
     src = render_source(v.target, body, v.entry, textures=list(v.technique.inputs),
@@ -66,6 +66,6 @@ def test_a_technique_declared_as_a_compute_pass_runs_as_one_where_the_target_can
         entries.append(PackEntry(v, src))
     assert any("comp" in e.variant.target.stages for e in entries)
     for e in entries:
-        require_runner(e.variant.target.runner)
+        runner_for(e.variant.target)
     report = validate_pack(Pack("compute", SIZE, entries), SIZE)
     assert report.ok and report.ran == len(entries), report.failures

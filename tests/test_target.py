@@ -1,39 +1,41 @@
-"""The target layer's data and generation rules: folders, reserved words (checked against the
-real compilers), literal spelling, completeness over the catalogue, dialect-only templates."""
+"""The target layer's data and generation rules: folders and their inheritance, literal
+spelling, completeness over the catalogue, dialect-only templates. A target's own rules
+(its reserved words checked against the real compiler, its literal and constructor
+rewrites) are tested in its folder, targets/<t>/."""
 from __future__ import annotations
 
 import re
-import subprocess
-import tempfile
 from pathlib import Path
 
 import numpy as np
 import pytest
 
-from shadergen.testing import require_runner
 from shadergen import parity
-from shadergen.catalog import techniques
-from shadergen.render import render_source, render_variant, technique_text
-from shadergen.strict import ToolMissing, catalog_variants, double_hazards, glslang
+from shadergen.catalog import techniques, tomllib
+from shadergen.render import render_variant, technique_text
+from shadergen.runners import RUNNERS
+from shadergen.strict import catalog_variants
 from shadergen.target import format_float, targets
+from shadergen.testing import every_target
 
 TECHS = sorted(techniques())
 
 
-def test_every_target_folder_declares_what_the_layer_needs():
-    assert {"glsl", "glsl_es", "opencl"} <= set(targets())
-    for t in targets().values():
-        assert t.prelude_path.is_file() and t.entry_path.is_file(), t.name
-        assert t.options["precision_spec"] in ("glsl", "opencl"), t.name
-        assert t.options["strict"] in ("glslang", "opencl"), t.name
-        assert set(t.types) >= {"float", "int", "bool", "vec2", "vec3", "vec4", "color"}
-        for stage in t.stages:
-            assert t.entry_path_for(stage).is_file(), (t.name, stage)
-        words = t.options["reserved"]
-        assert len(words) == len(set(words)) and all(re.fullmatch(r"\w+", w) for w in words)
-    assert targets()["glsl"].stages == ["frag", "comp"] == targets()["glsl_es"].stages
+@pytest.mark.parametrize("target", every_target())
+def test_every_target_folder_declares_what_the_layer_needs(target):
+    t = targets()[target]
+    assert t.prelude_path.is_file() and t.entry_path.is_file(), t.name
+    assert t.options["precision_spec"] in parity.specs(), t.name
+    assert t.module("strict") and t.runner in RUNNERS, t.name
+    assert set(t.types) >= {"float", "int", "bool", "vec2", "vec3", "vec4", "color"}
+    for stage in t.stages:
+        assert t.entry_path_for(stage).is_file(), (t.name, stage)
     with pytest.raises(KeyError):
-        targets()["opencl"].entry_path_for("comp")
+        t.entry_path_for("no_such_stage")
+    words = t.options["reserved"]
+    assert len(words) == len(set(words)) and all(re.fullmatch(r"\w+", w) for w in words)
+    for p in t.options.get("reserved_patterns", []):
+        assert set(p) == {"regex", "why"} and re.compile(p["regex"]) and p["why"]
 
 
 def test_pack_file_names_do_not_collide_between_targets():
@@ -41,58 +43,79 @@ def test_pack_file_names_do_not_collide_between_targets():
     assert len(exts) == len(set(exts))
 
 
-def _glsl_accepted(words: list[str], es: bool) -> list[str]:
-    """The words glslangValidator accepts as a variable name (one file each, one call)."""
-    head = "#version 310 es\nprecision highp float;\n" if es else "#version 450 core\n"
-    with tempfile.TemporaryDirectory() as d:
-        files = []
-        for i, w in enumerate(words):
-            f = Path(d) / f"w{i}.frag"
-            f.write_text(head + f"void main() {{ float {w} = 1.0; }}\n")
-            files.append(str(f))
-        out = subprocess.run([glslang(), "-S", "frag", *files], capture_output=True,
-                             text=True).stdout
-    parts = re.split(r"^(\S+\.frag)$", out, flags=re.M)
-    failed = {name for name, log in zip(parts[1::2], parts[2::2]) if "ERROR" in log}
-    return [w for w, f in zip(words, files) if f not in failed]
+@pytest.mark.parametrize("target", [n for n, t in sorted(targets().items()) if t.inherit])
+def test_a_derived_target_holds_only_what_differs_from_its_parent(target):
+    """A file of the child's folder that is byte-identical to its parent's would be a copy
+    the inheritance makes unnecessary; and the declaration repeats no parent value."""
+    t = targets()[target]
+    parent = targets()[t.inherit]
+    assert t.lineage[1:] == parent.lineage
+    for f in t.folder.iterdir():
+        if f.is_file() and f.suffix in (".j2", ".py") and not f.name.startswith("test_"):
+            there = parent.file(f.name)
+            assert not there.is_file() or there.read_bytes() != f.read_bytes(), f.name
+    declared = tomllib.loads((t.folder / "target.toml").read_text(encoding="utf-8"))
+    for key, value in declared.items():
+        if key not in ("name", "inherit"):
+            inherited = parent.options.get(key, getattr(parent, key, None))
+            assert value != inherited, f"{target}: {key} repeats {t.inherit}'s value"
 
 
-@pytest.mark.parametrize("name", ["glsl", "glsl_es"])
-def test_glsl_reserved_words_are_really_rejected(name):
+def _write_target(root, name, **keys):
+    body = "".join(f"{k} = {v}\n" for k, v in keys.items() if not k.startswith("_"))
+    body += keys.get("_tables", "")
+    (root / name).mkdir()
+    (root / name / "target.toml").write_text(f'name = "{name}"\n' + body, encoding="utf-8")
+    return root / name
+
+
+def test_inherit_merges_tables_key_by_key_replaces_lists_and_adds_reserved(tmp_path,
+                                                                            monkeypatch):
+    base = _write_target(tmp_path, "base", language='"B"', stage='"frag"', file_ext='"b"',
+                         runner='"base"', array_init='"{values}"', reserved='["one", "two"]',
+                         build_options='["-a", "-b"]',
+                         _tables='[types]\nfloat = "float"\nint = "int"\n'
+                                 '[glslang]\nfrag = ["-S", "frag"]\n')
+    (base / "prelude.j2").write_text("p")
+    (base / "entry.j2").write_text("e")
+    kid = _write_target(tmp_path, "kid", inherit='"base"', language='"K"', file_ext='"k"',
+                        reserved='["three", "one"]', build_options='["-c"]',
+                        _tables='[types]\nint = "long"\n')
+    (kid / "entry.j2").write_text("kid's")
+    monkeypatch.setattr("shadergen.target.targets_root", lambda: tmp_path)
+    targets.cache_clear()
     try:
-        glslang()
-    except ToolMissing as e:
-        pytest.skip(str(e))
-    words = targets()[name].options["reserved"]
-    assert _glsl_accepted(words + ["sg_not_reserved"], name == "glsl_es") == ["sg_not_reserved"]
+        found = targets()
+    finally:
+        targets.cache_clear()
+    k = found["kid"]
+    assert (k.language, k.stage, k.file_ext, k.runner, k.inherit) == ("K", "frag", "k", "base",
+                                                                       "base")
+    assert k.types == {"float": "float", "int": "long"}                # merged key by key
+    assert k.options["build_options"] == ["-c"]                        # lists replaced
+    assert k.options["reserved"] == ["one", "two", "three"]            # ... reserved adds up
+    assert k.options["glslang"] == {"frag": ["-S", "frag"]}
+    assert k.prelude_path == base / "prelude.j2" and k.entry_path == kid / "entry.j2"
+    assert k.lineage == (kid, base) and found["base"].lineage == (base,)
+    assert found["base"].options["reserved"] == ["one", "two"]
 
 
-# Reserved by OpenCL C 1.2 s6.1.4 (booln, halfn, quad, complex, imaginary) or OpenCL C 2.0
-# (uniform, pipe) but accepted as identifiers by PoCL's clang in CL1.2 mode.
-CL_SPEC_ONLY = {"uniform", "pipe", "quad", "complex", "imaginary"} | \
-    {f"{t}{n}" for t in ("bool", "half", "quad") for n in (2, 3, 4, 8, 16)}
-
-
-def test_opencl_reserved_words_are_really_rejected():
-    """Each word as a program-scope constant on its own line, 15 to a build, plus a control
-    name that must compile: every reserved word's line must carry an error."""
-    runner = require_runner("opencl")
-    from shadergen.runners.base import CompileError
-    reserved = targets()["opencl"].options["reserved"]
-    assert CL_SPEC_ONLY <= set(reserved)
-    words = [w for w in reserved if w not in CL_SPEC_ONLY]
-    accepted = []
-    for i in range(0, len(words), 15):
-        chunk = words[i:i + 15] + ["sg_not_reserved"]
-        src = "".join(f"__constant float {w} = 1.0f;\n" for w in chunk) + \
-            "__kernel void k(__global float *o) { o[0] = 1.0f; }\n"
-        try:
-            runner.build(src, ["-cl-std=CL1.2", "-Werror"])
-            lines = set()
-        except CompileError as e:
-            lines = {int(n) for n in re.findall(r"\.cl:(\d+):\d+", str(e))}
-        accepted += [w for n, w in enumerate(chunk, 1) if n not in lines]
-    assert accepted == ["sg_not_reserved"] * len(range(0, len(words), 15))
+def test_an_inheritance_cycle_or_an_unknown_parent_is_refused(tmp_path, monkeypatch):
+    common = dict(language='"L"', stage='"frag"', file_ext='"x"', runner='"r"',
+                  _tables='[types]\nfloat = "float"\n')
+    _write_target(tmp_path, "a", inherit='"b"', **common)
+    _write_target(tmp_path, "b", inherit='"a"', **common)
+    monkeypatch.setattr("shadergen.target.targets_root", lambda: tmp_path)
+    targets.cache_clear()
+    try:
+        with pytest.raises(ValueError, match="cycle"):
+            targets()
+        (tmp_path / "b" / "target.toml").write_text(
+            (tmp_path / "b" / "target.toml").read_text().replace('"a"', '"nowhere"'))
+        with pytest.raises(ValueError, match="inherits 'nowhere'"):
+            targets()
+    finally:
+        targets.cache_clear()
 
 
 @pytest.mark.parametrize("x", [0.0, -0.0, 1.0, 0.1, 1e-7, 3e20, 16777216.0, 1 / 3, -2.5e-38])
@@ -100,39 +123,6 @@ def test_format_float_round_trips_through_float32_and_stays_a_float(x):
     s = format_float(x)
     assert "." in s or "e" in s
     assert np.float32(float(s)) == np.float32(x) and str(np.float32(float(s))) == str(np.float32(x))
-
-
-def test_finish_suffixes_every_float_literal_and_nothing_else():
-    cl = targets()["opencl"]
-    src = ("float a = 1.0 + .5 + 2. + 1e5 + 3.5e-3 + 7.0f; // 1.0 in a comment\n"
-           "vec2 v2 = vec2(0.25); int i = 12; float x1 = a1.5; /* 2.0 */")
-    out = cl.finish(src)
-    assert out.startswith("float a = 1.0f + .5f + 2.f + 1e5f + 3.5e-3f + 7.0f;")
-    assert "// 1.0 in a comment" in out and "/* 2.0 */" in out
-    assert "((float2)(0.25f))" in out and "int i = 12;" in out and "v2 =" in out
-    assert targets()["glsl"].finish(src) == src
-
-
-def test_opencl_constructors_become_casts_without_variadic_macros():
-    # OpenCL C 1.2 s6.9 has no variadic macros (NVIDIA's compiler rejects them), so every
-    # constructor call is rewritten, nested ones and their arguments' calls included
-    cl = targets()["opencl"]
-    src = ("vec3 n = vec3(vec2(f(a, b), 1.0f), float(i)); // vec4(x) stays in comments\n"
-           "vec2 to = to_vec2(p); float sg_float2x = myvec3(q); ivec2 p = ivec2(int(u), 0);")
-    out = cl.construct_calls(src)
-    assert out.startswith("vec3 n = ((float3)(((float2)(f(a, b), 1.0f)), ((float)(i))));")
-    assert "// vec4(x) stays in comments" in out
-    assert "to_vec2(p)" in out and "myvec3(q)" in out
-    assert "((int2)(((int)(u)), 0))" in out
-    assert "#define vec" not in render_source(cl, "sg_out_out = vec4(1.0f);", "e",
-                                              outputs=["out"])
-
-
-def test_double_hazards_finds_what_the_compiler_accepts_silently():
-    assert double_hazards("float a = b * 2.0f; // 3.0 and double in a comment") == []
-    found = double_hazards("float a = b * 2.0;\ndouble d = 1.0f;\n#pragma OPENCL EXTENSION cl_khr_fp64 : enable\n"
-                           "float e = 1e3;")
-    assert len(found) == 4 and "line 1" in found[0] and "line 4" in found[-1]
 
 
 @pytest.mark.parametrize("tech", TECHS)
@@ -146,8 +136,6 @@ def test_every_technique_renders_for_every_target(tech):
         assert v.entry in src or v.target.stage != "kernel"      # GLSL's entry is main()
         for o in v.technique.outputs:
             assert f"sg_out_{o}" in src
-        if v.target.options["strict"] == "opencl":
-            assert double_hazards(src) == [], v.target.name
 
 
 _COMMENT = re.compile(r"//[^\n]*|/\*.*?\*/", re.S)

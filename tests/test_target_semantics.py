@@ -3,7 +3,9 @@ backend through the target layer (docs/precision.md "Semantics handled once" lis
 
 Each test writes a small body in the technique dialect, renders it exactly as a technique
 would be (render_source: prelude, [rename], entry point, literal suffixes) and checks the
-dialect's meaning on every target. A target whose runtime cannot start here is skipped.
+dialect's meaning on every target (shadergen.target.targets()). A target whose runtime
+cannot start here is skipped. What only one target can show is tested in its folder (e.g.
+GLSL's hardware derivatives: targets/glsl/test_target.py).
 """
 from __future__ import annotations
 
@@ -12,40 +14,15 @@ import math
 import numpy as np
 import pytest
 
-from shadergen.testing import require_runner
-from shadergen.render import render_source
-from shadergen.runners.base import RunRequest
 from shadergen.target import targets
+from shadergen.testing import every_target, row, run_body as run
 
-TARGETS = ["glsl", "glsl_es", "opencl"]
+TARGETS = every_target()
 NAN = float("nan")
 # Bilinear weights: neither spec fixes their precision; D3D10+ hardware guarantees 8 bits of
 # sub-texel precision and both measured backends are far better (docs/precision.md: llvmpipe
 # exact, PoCL 2^-19). A wrong texel centre or flipped axis is off by a whole texel step.
 WEIGHT_TOL = 2.0 ** -8
-
-
-def run(tname, body, textures, size=None, filters=None, stage=None, functions=""):
-    """Execute a dialect body on target tname; returns output r as (H, W, 4) float32."""
-    t = targets()[tname]
-    runner = require_runner(t.runner)
-    textures = {k: np.ascontiguousarray(v, np.float32) for k, v in textures.items()}
-    if size is None:
-        first = next(iter(textures.values()))
-        size = (first.shape[1], first.shape[0])
-    src = render_source(t, body, "sg_test", textures=list(textures), outputs=["r"],
-                        functions=functions, stage=stage)
-    req = RunRequest(src, "sg_test", size, textures, filters=filters or {}, outputs=["r"],
-                     options=list(t.options.get("build_options", [])), stage=stage or t.stage)
-    return runner.run(req)["r"]
-
-
-def row(*columns):
-    """A 1-row texture: column i holds the vec4 columns[i] (short tuples padded with 0)."""
-    a = np.zeros((1, len(columns), 4), np.float32)
-    for i, c in enumerate(columns):
-        a[0, i, :len(c)] = c
-    return a
 
 
 @pytest.fixture(params=TARGETS)
@@ -214,18 +191,6 @@ def test_ddx_ddy_are_quad_differences_on_every_target(target):
     r = run(target, body, {"t": tex})
     assert np.array_equal(r[..., :2], _quad_diff(tex, 1)[..., :2])
     assert np.array_equal(r[..., 2:], _quad_diff(tex, 0)[..., :2])
-
-
-def test_ddx_equals_glsl_hardware_derivative_in_fragment_shaders():
-    # GLSL 4.50 only: dFdxFine exists in fragment shaders (ES 3.1 has no Fine variant).
-    rng = np.random.default_rng(5)
-    tex = rng.uniform(-1, 1, (6, 8, 4)).astype(np.float32)
-    body = ("vec4 v = fetch(t, sg_pixel);\n"
-            "sg_out_r = vec4(ddx(t, sg_pixel).x - dFdxFine(v.x), "
-            "ddy(t, sg_pixel).x - dFdyFine(v.x), dFdxFine(v.x), 0.0);")
-    r = run("glsl", body, {"t": tex})
-    assert np.abs(r[..., 2]).max() > 0.1              # the derivative is really there
-    assert np.array_equal(r[..., :2], np.zeros_like(r[..., :2]))
 
 
 @pytest.mark.parametrize("name", [n for n in TARGETS if "comp" in targets()[n].stages])

@@ -1,42 +1,59 @@
-"""`shadergen tune`: error against time for a quality knob."""
+"""`shadergen tune`: error against time for a quality knob, on every target whose runner can
+start (by default) or the ones asked for."""
 from __future__ import annotations
 
 import json
 
+import pytest
 from click.testing import CliRunner
 
-from shadergen.testing import require_runner
 from shadergen.cli import main
+from shadergen.runners import runnable_targets
+from shadergen.target import targets
+from shadergen.testing import every_target, runner_for
 from shadergen.tune import tune
 
 
+def _some_runnable_target() -> str:
+    if not runnable_targets():
+        pytest.skip("no target's runner can start here")
+    return runnable_targets()[-1]
+
+
 def test_fewer_taps_cost_accuracy_and_backends_add_only_their_arithmetic():
-    require_runner("glsl"), require_runner("opencl")
+    ran = runnable_targets()
+    if not ran:
+        pytest.skip("no target's runner can start here")
     r = tune("jitter_disk_blur", values=[4, 24], truth=32, size=(48, 32), repeat=1)
+    # by default: every target whose runner starts; the others are skipped with the reason
+    assert set(r.skipped) == set(targets()) - set(ran)
     few, many = r.points
     assert few.algorithmic.rmse > 2 * many.algorithmic.rmse > 0
     for p in r.points:
-        for name in ("glsl", "opencl"):
+        assert set(p.seconds) == set(ran)
+        for name in ran:
             assert p.seconds[name] > 0
             # the backend's output differs from the truth by the algorithm's error, plus no
             # more than the technique's tolerance of arithmetic
             assert abs(p.error[name].max_abs - p.algorithmic.max_abs) <= 1e-4
 
 
-def test_at_the_truth_setting_nothing_is_given_up():
-    require_runner("opencl")
-    r = tune("jitter_disk_blur", values=[32], truth=32, size=(32, 32), backends=["opencl"],
+@pytest.mark.parametrize("target", every_target())
+def test_at_the_truth_setting_nothing_is_given_up(target):
+    runner_for(target)
+    r = tune("jitter_disk_blur", values=[32], truth=32, size=(32, 32), backends=[target],
              repeat=1)
     assert r.points[0].algorithmic.max_abs == 0.0
-    assert r.points[0].error["opencl"].max_abs < 1e-4
+    assert r.points[0].error[target].max_abs < 1e-4
+    assert set(r.points[0].seconds) == {target}
 
 
 def test_cli_prints_a_table_and_json():
-    require_runner("opencl")
-    args = ["tune", "jitter_alt_blur", "--size", "32x32", "--repeat", "1", "--backend", "opencl"]
+    name = _some_runnable_target()
+    args = ["tune", "jitter_alt_blur", "--size", "32x32", "--repeat", "1", "--backend", name]
     out = CliRunner().invoke(main, args)
     assert out.exit_code == 0, out.output
-    assert "opencl ms" in out.output and "algorithmic rmse" in out.output
+    assert f"{name} ms" in out.output and "algorithmic rmse" in out.output
     data = json.loads(CliRunner().invoke(main, args + ["--json"]).output)
     assert data["knob"] == "taps" and [p["value"] for p in data["points"]] == [2, 4, 8]
 

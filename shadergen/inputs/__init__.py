@@ -21,13 +21,23 @@ import numpy as np
 from ..catalog import Input
 
 GENERATORS: dict[str, Callable[[int, int, np.random.Generator], np.ndarray]] = {}
+# kind -> the reduction its generator declares (see generator); kinds not here have none
+REDUCTIONS: dict[str, str] = {}
 
 FORMATS = ("float32", "float16", "unorm8")
 
 
-def generator(kind: str):
+def generator(kind: str, reduce: str | None = None):
     """Register `fn(width, height, rng) -> (height, width, 4)` as the generator of `kind`.
-    A kind has one generator: registering it twice is an error, not a silent override."""
+    A kind has one generator: registering it twice is an error, not a silent override.
+
+    reduce="mean" declares an input of this kind to be the box mean of the generator's values
+    at the output's resolution (a blurred, reduced buffer): make_inputs calls it at n times
+    the input's size, n = 1 / the input's declared scale (an integer), and averages each n x n
+    block. The generator never assumes a scale: it returns its values at the size it is given."""
+    if reduce not in (None, "mean"):
+        raise ValueError(f"input kind {kind!r}: unknown reduction {reduce!r} (mean)")
+
     def deco(fn):
         old = GENERATORS.get(kind)
         if old is not None and (old.__module__, old.__qualname__) != (fn.__module__,
@@ -36,6 +46,8 @@ def generator(kind: str):
                                f"{old.__module__}.{old.__qualname__} and "
                                f"{fn.__module__}.{fn.__qualname__}")
         GENERATORS[kind] = fn
+        if reduce:
+            REDUCTIONS[kind] = reduce
         return fn
     return deco
 
@@ -71,17 +83,22 @@ _CACHE: OrderedDict[tuple, np.ndarray] = OrderedDict()
 _CACHE_BYTES = 1 << 30
 
 
-def _generate(kind: str, fmt: str, sw: int, sh: int, seed: int) -> np.ndarray:
-    key = (kind, fmt, sw, sh, seed)
+def _generate(kind: str, fmt: str, sw: int, sh: int, seed: int, n: int = 1) -> np.ndarray:
+    """The (sh, sw, 4) input of `kind`; n > 1 for a reduced kind: generated at n times that
+    size, then the mean of each n x n block."""
+    key = (kind, fmt, sw, sh, seed) if n == 1 else (kind, fmt, sw, sh, seed, n)
     if key in _CACHE:
         _CACHE.move_to_end(key)
         return _CACHE[key]
     fn = GENERATORS[kind]
     rng = np.random.default_rng([seed, zlib.crc32(kind.encode())])
-    arr = np.asarray(fn(sw, sh, rng))
-    if arr.shape != (sh, sw, 4):
+    arr = np.asarray(fn(sw * n, sh * n, rng))
+    if arr.shape != (sh * n, sw * n, 4):
         raise ValueError(f"generator {kind!r} returned shape {arr.shape}, "
-                         f"expected {(sh, sw, 4)}")
+                         f"expected {(sh * n, sw * n, 4)}")
+    if n > 1:
+        arr = arr.astype(np.float64).reshape(sh, n, sw, n, 4).mean(axis=(1, 3))
+        arr = arr.astype(np.float32)
     arr = quantize(arr, fmt)
     arr.flags.writeable = False
     _CACHE[key] = arr
@@ -100,7 +117,13 @@ def make_inputs(specs: dict[str, Input], size: tuple[int, int],
         if spec.kind not in GENERATORS:
             raise KeyError(f"input {name!r}: no generator for kind {spec.kind!r} "
                            f"(register one with @generator in shadergen/inputs/)")
-        out[name] = _generate(spec.kind, spec.format, *input_size(spec, size), seed)
+        n = 1
+        if spec.kind in REDUCTIONS:              # the box mean of the output-resolution values
+            n = round(1.0 / spec.scale)
+            if n < 1 or abs(n * spec.scale - 1.0) > 1e-9:
+                raise ValueError(f"input {name!r}: kind {spec.kind!r} is reduced by a mean "
+                                 f"over n x n texels: its scale must be 1/n, not {spec.scale:g}")
+        out[name] = _generate(spec.kind, spec.format, *input_size(spec, size), seed, n)
     return out
 
 

@@ -15,13 +15,11 @@ Scenes (world space: right-handed, y up, metres):
 - Shadows: paraboloid_shadow_map, the dual-paraboloid depth map of the G-buffer scene from a
   point light at LIGHT_POS.
 - Hair cards: hair_tangent, hair_alpha (24 cards across the picture).
-- Water: a plane y = 0 over a bottom 1 m deep that slopes up to the right, with a curved
-  shoreline, seen from WATER_CAMERA: water_surface, water_bottom, water_depth.
+- Water: the water scene's kinds (water_surface, water_bottom, water_depth, ...) are in
+  water_scene.py.
 - noise_rgba: white noise in [0, 1) (rotation textures for jittering).
 """
 from __future__ import annotations
-
-import functools
 
 import numpy as np
 
@@ -36,9 +34,6 @@ SPHERES = [(1, np.array([0.0, 0.0, 0.0]), 1.0),       # (object id, centre, radi
            (2, np.array([0.95, -0.55, 1.3]), 0.4)]
 WALL_Z = -1.5
 SKIN_ID = 1
-WATER_CAMERA = (np.array([0.0, 3.0, 4.0]), np.array([0.0, 0.0, -1.0]))  # eye, target
-WATER_FOV_Y = 45.0
-WATER_MAX_T = 40.0                       # a view ray that meets no bottom stops here
 
 
 def _rgba(*channels) -> np.ndarray:
@@ -266,70 +261,6 @@ def hair_alpha(w, h, rng):
     length = rng.uniform(0.2, 0.5, HAIR_CARDS)[np.minimum(f.astype(int), HAIR_CARDS - 1)]
     cov = profile * np.clip((yy - length) / 0.3, 0, 1)
     return _rgba(cov, np.floor(f) / HAIR_CARDS, 0.0, 1.0)
-
-
-def _bottom_y(x, z):
-    """Sea bottom: flat at 1 m deep, sloping up to the right; the shoreline (y = 0) curves
-    around x ~ 1."""
-    return np.maximum(0.25 * x - 0.25 + 0.1 * np.sin(1.9 * z), -1.0)
-
-
-@functools.lru_cache(maxsize=2)   # six water inputs trace the same rays
-def _water(w, h):
-    eye, target = WATER_CAMERA
-    d = _camera_rays(w, h, eye, target, WATER_FOV_Y)
-    ts = -eye[1] / np.minimum(d[..., 1], -1e-9)                  # water plane y = 0
-    # bottom: first sign change of the height above it along the ray, then bisection (a
-    # fixed number of steps: deterministic, and no Newton divergence at grazing rays)
-    def above(t):
-        p = eye + t[..., None] * d
-        return p[..., 1] - _bottom_y(p[..., 0], p[..., 2])
-    steps = np.linspace(0.0, WATER_MAX_T, 97)
-    lo, hi = np.zeros(ts.shape), np.full(ts.shape, WATER_MAX_T)
-    found = np.zeros(ts.shape, bool)
-    for a, b in zip(steps[:-1], steps[1:]):
-        cross = ~found & (above(np.full(ts.shape, b)) <= 0)
-        lo, hi, found = np.where(cross, a, lo), np.where(cross, b, hi), found | cross
-    for _ in range(30):
-        mid = 0.5 * (lo + hi)
-        under = above(mid) <= 0
-        lo, hi = np.where(under, lo, mid), np.where(under, mid, hi)
-    tb = np.where(found, 0.5 * (lo + hi), WATER_MAX_T)
-    water = tb > ts                                               # land in front: no water
-    return eye, d, np.where(water, ts, tb), tb, water
-
-
-@generator("water_surface")
-def water_surface(w, h, rng):
-    """rgb = world position of the first surface the view ray meets (water plane y = 0, or
-    the land above the shoreline), a = water mask (1 water, 0 land)."""
-    eye, d, ts, _, water = _water(w, h)
-    p = eye + ts[..., None] * d
-    return _rgba(p[..., 0], p[..., 1], p[..., 2], water.astype(float))
-
-
-@generator("water_bottom")
-def water_bottom(w, h, rng):
-    """rgb = world position of the bottom (or land) behind the water along the view ray,
-    a = its linear view depth."""
-    eye, d, _, tb, _ = _water(w, h)
-    p = eye + tb[..., None] * d
-    fwd = WATER_CAMERA[1] - eye
-    z = tb * np.sum(d * fwd / np.linalg.norm(fwd), -1)
-    return _rgba(p[..., 0], p[..., 1], p[..., 2], z)
-
-
-@generator("water_depth")
-def water_depth(w, h, rng):
-    """r = linear view depth of the first surface (water or land), g = of the bottom behind
-    it, b = vertical water depth below the surface point (0 on land; shore fade-out),
-    a = length of the view ray through the water (0 on land; extinction, slides 88-90)."""
-    eye, d, ts, tb, water = _water(w, h)
-    fwd = WATER_CAMERA[1] - eye
-    cosf = np.sum(d * fwd / np.linalg.norm(fwd), -1)
-    ps = eye + ts[..., None] * d
-    depth = np.where(water, -_bottom_y(ps[..., 0], ps[..., 2]), 0.0)
-    return _rgba(ts * cosf, tb * cosf, np.maximum(depth, 0.0), np.where(water, tb - ts, 0.0))
 
 
 @generator("noise_rgba")

@@ -2,27 +2,80 @@
 
 Execution is kept apart from code generation (loopy's split): a runner gets finished source
 text plus the variant's interface (textures, uniforms, outputs) and returns float32 arrays.
+This package holds the generic part (base.py); each runner lives in its target's folder,
+targets/<t>/runner.py, named by that target's target.toml `runner` key:
+
+- ``runner = "glsl"``: the Runner subclass defined in targets/glsl/runner.py
+  (``shadergen.targets.glsl.runner``);
+- ``runner = "glsl:GLSLRunner"`` or ``"some.module:Class"``: that class.
 """
 from __future__ import annotations
 
-from .base import BackendUnavailable, CompileError, Runner, RunRequest, parse_device
+import importlib
+from collections.abc import Iterator, Mapping
 
-RUNNERS = {"glsl": "shadergen.runners.glsl:GLSLRunner",
-           "glsl_es": "shadergen.runners.glsl_es:GLSLESRunner",
-           "opencl": "shadergen.runners.opencl:OpenCLRunner"}
+from .base import BackendUnavailable, CompileError, Runner, RunRequest, parse_device
 
 _cache: dict[tuple[str, str | None], Runner | BackendUnavailable] = {}
 
 
+def _module_name(folder_or_module: str) -> str:
+    return folder_or_module if "." in folder_or_module else \
+        f"shadergen.targets.{folder_or_module}.runner"
+
+
+def runner_path(name: str) -> str | None:
+    """``module:Class`` of runner `name` (a target.toml `runner` value), or None when no
+    target folder provides it. Imports the module."""
+    from ..resources import targets_root
+    if ":" in name:
+        mod, cls = name.split(":", 1)
+        return f"{_module_name(mod)}:{cls}"
+    if "." not in name and not (targets_root() / name / "runner.py").is_file():
+        return None
+    mod = importlib.import_module(_module_name(name))
+    defined = [c for c in vars(mod).values() if isinstance(c, type) and issubclass(c, Runner)
+               and c.__module__ == mod.__name__]
+    if len(defined) != 1:
+        raise ImportError(f"{mod.__name__} defines {len(defined)} Runner classes; name one in "
+                          f"target.toml (runner = \"{name}:Class\")")
+    return f"{mod.__name__}:{defined[0].__name__}"
+
+
+class _Runners(Mapping):
+    """Runner name -> ``module:Class``, for every runner a target declares (discovered from
+    targets/*/target.toml on first use)."""
+
+    def _found(self) -> dict[str, str]:
+        if not hasattr(self, "_paths"):
+            from ..target import targets
+            names = sorted({t.runner for t in targets().values()})
+            self._paths = {n: p for n in names if (p := runner_path(n))}
+        return self._paths
+
+    def __getitem__(self, name: str) -> str:
+        return self._found()[name]
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._found())
+
+    def __len__(self) -> int:
+        return len(self._found())
+
+
+RUNNERS: Mapping[str, str] = _Runners()
+
+
 def get_runner(name: str, device: str | None = None) -> Runner:
-    """The runner for a target's runtime on `device` (see runners.base; None = environment
-    and defaults), created once per (name, device); raises BackendUnavailable."""
-    if name not in RUNNERS:
-        raise BackendUnavailable(f"no runtime to execute '{name}' sources on this machine")
+    """The runner `name` (a target's target.toml `runner`) on `device` (see runners.base;
+    None = environment and defaults), created once per (name, device); raises
+    BackendUnavailable."""
     key = (name, device or None)
     if key not in _cache:
-        import importlib
-        mod, cls = RUNNERS[name].split(":")
+        path = RUNNERS.get(name) or runner_path(name)
+        if path is None:
+            raise BackendUnavailable(f"no runtime to execute '{name}' sources on this machine")
+        mod, cls = path.split(":")
         try:
             _cache[key] = getattr(importlib.import_module(mod), cls)(device)
         except BackendUnavailable as e:
@@ -33,5 +86,21 @@ def get_runner(name: str, device: str | None = None) -> Runner:
     return got
 
 
-__all__ = ["BackendUnavailable", "CompileError", "Runner", "RunRequest", "get_runner",
-           "parse_device"]
+def can_start(name: str, device: str | None = None) -> bool:
+    """Whether runner `name` starts here (on `device`)."""
+    try:
+        get_runner(name, device)
+    except BackendUnavailable:
+        return False
+    return True
+
+
+def runnable_targets(names=None) -> list[str]:
+    """The targets (of `names`; default: every target) whose runner can start here, sorted."""
+    from ..target import targets
+    return [n for n, t in sorted(targets().items())
+            if (names is None or n in names) and can_start(t.runner)]
+
+
+__all__ = ["BackendUnavailable", "CompileError", "RUNNERS", "Runner", "RunRequest",
+           "can_start", "get_runner", "parse_device", "runnable_targets", "runner_path"]

@@ -1,0 +1,84 @@
+"""Optics of the water surface the water references share (Drobot, seed slides 86-98):
+the camera (water_underwater, water_surface, water_caustics, water_swamp), the per-pixel
+quantities of the surface passes and the light from below (water_underwater, water_surface).
+
+Written from the formulas of the sources (numpy float64), never from the templates:
+Snell's law and bilinear textures from reference/optics.py and reference/texture.py (shared
+with glass); Schlick 1994 Fresnel; the light from below, caustics and swamp water are our
+approximations of the talk's (its appendix is not in the seed), stated in each technique's
+technique.toml summary and in docs/techniques.md.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from .optics import refract            # Snell's law in vector form
+from .texture import pixel_uv, sample_linear
+
+# -- optics of the surface (slides 86-98) ----------------------------------------------------
+# Camera: basis from eye and look-at with y up; symmetric perspective, focal = 1/tan(fovy/2),
+# aspect = output width / height. Light below the surface: our approximation of the talk's
+# appendix, stated in water_underwater's technique.toml summary.
+
+
+class Camera:
+    def __init__(self, params: dict, h: int, w: int):
+        self.eye = np.asarray(params["eye"], float)
+        f = np.asarray(params["look_at"], float) - self.eye
+        self.fwd = f / np.linalg.norm(f)
+        r = np.cross(self.fwd, [0.0, 1.0, 0.0])
+        self.right = r / np.linalg.norm(r)
+        self.up = np.cross(self.right, self.fwd)
+        self.scale = np.array([params["focal"] * h / w, params["focal"]])
+
+    def depth(self, q):
+        return (q - self.eye) @ self.fwd
+
+    def project(self, q):
+        v = q - self.eye
+        z = np.maximum(v @ self.fwd, 1e-4)[..., None]
+        return 0.5 + 0.5 * self.scale * np.stack([v @ self.right, v @ self.up], -1) / z
+
+    def reconstruct(self, uv, depth):
+        s = (2.0 * uv - 1.0) / self.scale
+        ray = self.fwd + s[..., :1] * self.right + s[..., 1:] * self.up
+        return self.eye + depth[..., None] * ray
+
+
+class WaterPixel:
+    """Per-pixel quantities of the water passes: surface point, eye ray, normal, depths."""
+
+    def __init__(self, inputs: dict, params: dict):
+        s = inputs["surface"].astype(np.float64)
+        h, w = s.shape[:2]
+        self.cam = Camera(params, h, w)
+        self.bb = inputs["backbuffer"].astype(np.float64)
+        self.blur = inputs["backbuffer_blur"].astype(np.float64)
+        self.water = s[..., 3] > 0.0
+        self.p = s[..., :3]
+        i = self.p - self.cam.eye
+        self.i = i / np.linalg.norm(i, axis=-1, keepdims=True)
+        nh = inputs["normal"].astype(np.float64)
+        self.n = nh[..., :3] / np.linalg.norm(nh[..., :3], axis=-1, keepdims=True)
+        self.height = nh[..., 3]
+        self.d = inputs["depth"].astype(np.float64)
+        self.uv = pixel_uv(h, w)
+
+
+def underwater_light(px: WaterPixel, params: dict):
+    """(rgb, D): refracted back buffer (3 iors), masked, Tyndall-blurred, extinct, scattered."""
+    cam, path = px.cam, px.d[..., 3:4]
+    ior = params["ior"] + params["dispersion"] * np.array([-0.5, 0.0, 0.5])
+    uvs = [cam.project(px.p + path * refract(px.i, px.n, 1.0 / e)) for e in ior]
+    mask = np.clip((sample_linear(px.bb, uvs[1])[..., 3] - cam.depth(px.p))
+                   / params["mask_softness"], 0.0, 1.0)[..., None]
+    uvs = [px.uv * (1 - mask) + uv * mask for uv in uvs]
+    g = sample_linear(px.bb, uvs[1])
+    dist = np.linalg.norm(cam.reconstruct(uvs[1], g[..., 3]) - px.p, axis=-1)[..., None]
+    sharp = np.stack([sample_linear(px.bb, uvs[c])[..., c] for c in range(3)], -1)
+    blurred = np.stack([sample_linear(px.blur, uvs[c])[..., c] for c in range(3)], -1)
+    t = np.clip(dist / params["tyndall_distance"], 0.0, 1.0)
+    light = sharp * (1 - t) + blurred * t
+    light = light * np.exp(-np.asarray(params["extinction"], float) * dist)
+    keep = np.exp(-params["scattering"] * dist)
+    return np.asarray(params["scatter_color"], float) * (1 - keep) + light * keep, dist[..., 0]

@@ -1,0 +1,207 @@
+"""GLSL on a headless OpenGL 4.5 context (moderngl; EGL by default): fragment passes and
+compute passes, one interface.
+
+The runner of the glsl target (target.toml `runner = "glsl"`; glsl_es's derives from it).
+
+Device: the spec ``"[backend][:index]"`` (shadergen.runners.base), else SHADERGEN_GL_BACKEND
+(moderngl's context backend: egl, or empty for the platform default) and SHADERGEN_GL_DEVICE
+(an EGL device index).
+
+Conventions, identical for both stages and matching the OpenCL runner: textures are RGBA
+float32 (inputs are quantized before upload, so 8-bit/half inputs carry the same values),
+clamp to edge, nearest or linear as declared; row 0 of every array is pixel y 0 (GL's bottom
+row), uploaded and read back unflipped.
+
+- Fragment pass (``stage = "frag"``): a full-screen triangle; output i is colour attachment
+  ``layout(location = i)``, cleared to 0 (so a discarded pixel reads 0).
+- Compute pass (``stage = "comp"``, or a source declaring ``layout(local_size_x = ...) in;``):
+  output ``<o>`` is the image uniform ``sg_img_<o>`` (``layout(rgba32f) writeonly image2D``),
+  cleared to 0; the runner dispatches ceil(size / local_size) groups, the shader guards
+  ``gl_GlobalInvocationID.xy < sg_size``.
+"""
+from __future__ import annotations
+
+import os
+import re
+
+import numpy as np
+
+from shadergen.runners.base import (PROBE_N, BackendUnavailable, CompileError, Runner,
+                                    RunRequest, env_index, parse_device, with_defines)
+
+# A full-screen triangle from gl_VertexID: no vertex buffer needed.
+_VERTEX = """#version 450 core
+void main() {
+    vec2 p = vec2(float((gl_VertexID << 1) & 2), float(gl_VertexID & 2));
+    gl_Position = vec4(p * 2.0 - 1.0, 0.0, 1.0);
+}
+"""
+# The linear-filter probe (Runner.filter_weights): pixel i samples between the two texels
+# of `t` at fraction (i + 0.37) / PROBE_N.
+_PROBE = f"""#version 450 core
+uniform sampler2D t;
+out vec4 o;
+void main() {{
+    float f = (gl_FragCoord.x - 0.13) / {PROBE_N}.0;
+    o = texture(t, vec2((0.5 + f) * 0.5, 0.5));
+}}
+"""
+_LOCAL_SIZE = re.compile(r"layout\s*\(([^)]*\blocal_size_[xyz]\b[^)]*)\)\s*in\s*;")
+
+
+def compute_local_size(source: str) -> tuple[int, int, int] | None:
+    """The work-group size a compute shader declares, or None for a non-compute source."""
+    m = _LOCAL_SIZE.search(re.sub(r"//[^\n]*|/\*.*?\*/", "", source, flags=re.S))
+    if not m:
+        return None
+    dims = dict(re.findall(r"local_size_([xyz])\s*=\s*(\d+)", m.group(1)))
+    return tuple(int(dims.get(a, 1)) for a in "xyz")
+
+
+def _image_uniform(prog, output: str) -> str:
+    """The image uniform of `output`: sg_img_<output>, else the one uniform named <output>
+    or ending in _<output>."""
+    if f"sg_img_{output}" in prog:
+        return f"sg_img_{output}"
+    names = [n for n in prog if n == output or n.endswith(f"_{output}")]
+    if len(names) != 1:
+        raise CompileError(f"compute shader has no image uniform sg_img_{output} for output "
+                           f"{output!r}")
+    return names[0]
+
+
+class GLSLRunner(Runner):
+    name = "glsl"
+
+    def __init__(self, device: str | None = None):
+        try:
+            import moderngl
+        except ImportError as e:
+            raise BackendUnavailable(f"moderngl is not installed ({e})")
+        name, index = parse_device(device)
+        backend = name if name is not None else os.environ.get("SHADERGEN_GL_BACKEND", "egl")
+        if index is None:
+            index = env_index("SHADERGEN_GL_DEVICE")
+        kw = {"require": 450}
+        if backend:
+            kw["backend"] = backend
+        if index is not None:
+            kw["device_index"] = index
+        try:
+            self.ctx = moderngl.create_standalone_context(**kw)
+        except Exception as e:  # moderngl raises plain Exception for a missing driver
+            raise BackendUnavailable(f"no OpenGL 4.5 context ({backend or 'default'}"
+                                     f"{'' if index is None else f' device {index}'}): {e}")
+        self._programs: dict[str, object] = {}
+
+    def describe(self) -> str:
+        with self.ctx:
+            i = self.ctx.info
+        return f"{i['GL_RENDERER']} / {i['GL_VERSION']}"
+
+    def filter_weights(self) -> np.ndarray:
+        texels = np.array([[[0, 0, 0, 1], [1, 1, 1, 1]]], np.float32)
+        req = RunRequest(_PROBE, "main", (PROBE_N, 1), {"t": texels}, {"t": "linear"},
+                         outputs=["o"], stage="frag")
+        with self.ctx:
+            prog = GLSLRunner._program(self, _PROBE, False)
+            textures = self._bind_inputs(prog, req)
+            try:
+                out = self._fragment(prog, req)["o"]
+            finally:
+                for t in textures:
+                    t.release()
+        return out[0, :, 0]
+
+    def _program(self, source: str, compute: bool):
+        prog = self._programs.get(source)
+        if prog is None:
+            try:
+                prog = self.ctx.compute_shader(source) if compute else \
+                    self.ctx.program(vertex_shader=_VERTEX, fragment_shader=source)
+            except Exception as e:
+                raise CompileError(str(e))
+            self._programs[source] = prog
+        return prog
+
+    def _bind_inputs(self, prog, req: RunRequest) -> list:
+        import moderngl
+        textures = []
+        for unit, (name, arr) in enumerate(req.textures.items()):
+            th, tw = arr.shape[:2]
+            tex = self.ctx.texture((tw, th), 4, np.ascontiguousarray(arr, np.float32).tobytes(),
+                                   dtype="f4")
+            flt = moderngl.LINEAR if req.filters.get(name) == "linear" else moderngl.NEAREST
+            tex.filter = (flt, flt)
+            tex.repeat_x = tex.repeat_y = False          # clamp to edge, as OpenCL's sampler
+            tex.use(unit)
+            textures.append(tex)
+            if name in prog:
+                prog[name].value = unit
+        for name, (typ, value) in req.uniforms.items():
+            if name in prog:                             # the compiler may drop unused ones
+                prog[name].value = tuple(value) if isinstance(value, (list, tuple)) else value
+        if "sg_size" in prog:
+            prog["sg_size"].value = tuple(req.size)
+        return textures
+
+    def run(self, req: RunRequest) -> dict[str, np.ndarray]:
+        # Every GL call goes to the *current* context: another runner's context (glsl_es,
+        # another device) may have become current since, so make ours current for the run.
+        with self.ctx:
+            return self._run(req)
+
+    def _run(self, req: RunRequest) -> dict[str, np.ndarray]:
+        local = compute_local_size(req.source)
+        if req.stage in ("comp", "compute") and local is None:
+            raise CompileError("compute stage requested but the source declares no "
+                               "layout(local_size_x = ...) in;")
+        if req.stage == "frag":
+            local = None
+        prog = self._program(with_defines(req.source, req.defines), local is not None)
+        textures = self._bind_inputs(prog, req)
+        try:
+            return self._compute(prog, req, local) if local else self._fragment(prog, req)
+        finally:
+            for t in textures:
+                t.release()
+
+    def _fragment(self, prog, req: RunRequest) -> dict[str, np.ndarray]:
+        import moderngl
+        ctx, (w, h) = self.ctx, req.size
+        colors = [ctx.texture((w, h), 4, dtype="f4") for _ in req.outputs]
+        fbo = ctx.framebuffer(color_attachments=colors)
+        try:
+            fbo.use()
+            ctx.viewport = (0, 0, w, h)
+            fbo.clear(0.0, 0.0, 0.0, 0.0)
+            vao = ctx.vertex_array(prog, [])
+            vao.render(moderngl.TRIANGLES, vertices=3)
+            out = {name: np.frombuffer(fbo.read(components=4, dtype="f4", attachment=i),
+                                       np.float32).reshape(h, w, 4).copy()
+                   for i, name in enumerate(req.outputs)}
+            vao.release()
+        finally:
+            fbo.release()
+            for t in colors:
+                t.release()
+        return out
+
+    def _compute(self, prog, req: RunRequest, local) -> dict[str, np.ndarray]:
+        ctx, (w, h) = self.ctx, req.size
+        zeros = np.zeros((h, w, 4), np.float32).tobytes()
+        images = []
+        try:
+            for i, name in enumerate(req.outputs):
+                img = ctx.texture((w, h), 4, zeros, dtype="f4")
+                images.append(img)
+                uniform = _image_uniform(prog, name)
+                img.bind_to_image(i, read=False, write=True)
+                prog[uniform].value = i
+            prog.run(-(-w // local[0]), -(-h // local[1]), 1)
+            ctx.memory_barrier()
+            return {name: np.frombuffer(img.read(), np.float32).reshape(h, w, 4).copy()
+                    for name, img in zip(req.outputs, images)}
+        finally:
+            for img in images:
+                img.release()

@@ -1,0 +1,44 @@
+"""GLSL ES 3.10 fragment passes on the desktop OpenGL 4.5 context of the glsl target's runner.
+
+GL 4.5 core includes GL_ARB_ES3_1_compatibility, so a desktop context (Mesa llvmpipe here)
+compiles and runs `#version 310 es` shaders; the program needs an ES vertex shader too (ES
+and desktop stages do not link). Conventions are those of GLSLRunner. Caveat: a desktop
+driver evaluates mediump/lowp as highp, so this checks ES *semantics*, not fp16 precision
+(docs/precision.md says why the glsl_es target keeps highp).
+"""
+from __future__ import annotations
+
+from shadergen.runners.base import BackendUnavailable, CompileError
+from shadergen.targets.glsl.runner import GLSLRunner
+
+_VERTEX_ES = """#version 310 es
+void main() {
+    vec2 p = vec2(float((gl_VertexID << 1) & 2), float(gl_VertexID & 2));
+    gl_Position = vec4(p * 2.0 - 1.0, 0.0, 1.0);
+}
+"""
+
+
+class GLSLESRunner(GLSLRunner):
+    name = "glsl_es"
+
+    def __init__(self, device: str | None = None):
+        super().__init__(device)
+        if "GL_ARB_ES3_1_compatibility" not in self.ctx.extensions:
+            raise BackendUnavailable(f"{self.describe()} lacks GL_ARB_ES3_1_compatibility: "
+                                     f"it cannot run GLSL ES 3.10")
+
+    def describe(self) -> str:
+        return super().describe() + " (GLSL ES 3.10 via ARB_ES3_1_compatibility)"
+
+    def _program(self, source: str, compute: bool):
+        if compute:
+            return super()._program(source, compute)
+        prog = self._programs.get(source)
+        if prog is None:
+            try:
+                prog = self.ctx.program(vertex_shader=_VERTEX_ES, fragment_shader=source)
+            except Exception as e:
+                raise CompileError(str(e))
+            self._programs[source] = prog
+        return prog

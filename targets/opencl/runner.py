@@ -1,0 +1,127 @@
+"""OpenCL C kernels through pyopencl (PoCL from PyPI by default).
+
+The runner of the opencl target (target.toml `runner = "opencl"`).
+
+Device: the spec ``"[platform][:index]"`` (shadergen.runners.base), else SHADERGEN_CL_PLATFORM (a
+case-insensitive substring of the platform name; default PoCL, "Portable Computing Language",
+else the first platform) and SHADERGEN_CL_DEVICE (a device index on it). "pocl" is accepted
+as a short name for PoCL.
+
+Conventions match the GLSL runner: inputs are RGBA float32 images (clamp to edge; the
+kernel's samplers choose nearest/linear), outputs are float4 buffers cleared to 0, row 0 =
+pixel y 0; the kernel runs over a (width, height) global range.
+"""
+from __future__ import annotations
+
+import os
+
+import numpy as np
+
+from shadergen.runners.base import (PROBE_N, BackendUnavailable, CompileError, Runner,
+                                    RunRequest, env_index, parse_device)
+
+# The linear-filter probe (Runner.filter_weights), as the glsl runner's.
+_PROBE = f"""__constant sampler_t s = CLK_NORMALIZED_COORDS_TRUE | CLK_ADDRESS_CLAMP_TO_EDGE |
+                          CLK_FILTER_LINEAR;
+kernel void probe(read_only image2d_t t, global float *o) {{
+    int i = get_global_id(0);
+    float f = ((float)i + 0.37f) / {PROBE_N}.0f;
+    o[i] = read_imagef(t, s, (float2)((0.5f + f) * 0.5f, 0.5f)).x;
+}}
+"""
+_VECTOR = {"vec2": 2, "vec3": 3, "vec4": 4, "color": 3}
+
+
+class OpenCLRunner(Runner):
+    name = "opencl"
+
+    def __init__(self, device: str | None = None):
+        try:
+            import pyopencl as cl
+        except ImportError as e:
+            raise BackendUnavailable(f"pyopencl is not installed ({e})")
+        self.cl = cl
+        try:
+            platforms = cl.get_platforms()
+        except cl.Error as e:
+            raise BackendUnavailable(f"no OpenCL platform: {e}")
+        name, idx = parse_device(device)
+        source = "--device" if name is not None else "SHADERGEN_CL_PLATFORM"
+        asked = name is not None or "SHADERGEN_CL_PLATFORM" in os.environ
+        want = (name if name is not None else
+                os.environ.get("SHADERGEN_CL_PLATFORM", "portable computing language")).lower()
+        if want == "pocl":
+            want = "portable computing language"
+        chosen = [p for p in platforms if want in p.name.lower()] or \
+            ([] if asked else platforms[:1])
+        if not chosen:
+            raise BackendUnavailable(
+                f"no OpenCL platform matches {source}={want!r}; have: "
+                + ", ".join(p.name for p in platforms))
+        devices = chosen[0].get_devices()
+        if idx is None:
+            idx = env_index("SHADERGEN_CL_DEVICE") or 0
+        if not devices or idx >= len(devices):
+            raise BackendUnavailable(f"OpenCL platform {chosen[0].name} has no device {idx}")
+        self.device = devices[idx]
+        if not self.device.image_support:
+            raise BackendUnavailable(f"OpenCL device {self.device.name} lacks image support")
+        self.ctx = cl.Context([self.device])
+        self.queue = cl.CommandQueue(self.ctx)
+        self._programs: dict[tuple[str, str], object] = {}
+
+    def describe(self) -> str:
+        return f"{self.device.platform.name} / {self.device.name}"
+
+    def build(self, source: str, options: list[str]):
+        key = (source, " ".join(options))
+        prog = self._programs.get(key)
+        if prog is None:
+            prog = self.cl.Program(self.ctx, source)
+            try:
+                prog.build(options=options)
+            except self.cl.RuntimeError as e:
+                # pyopencl's message repeats the status; the compiler's own log says why
+                log = prog.get_build_info(self.device, self.cl.program_build_info.LOG)
+                raise CompileError((log or "").strip() or str(e))
+            self._programs[key] = prog
+        return prog
+
+    def filter_weights(self) -> np.ndarray:
+        cl = self.cl
+        texels = np.array([[[0, 0, 0, 1], [1, 1, 1, 1]]], np.float32)
+        img = cl.image_from_array(self.ctx, texels, num_channels=4, mode="r")
+        buf = cl.Buffer(self.ctx, cl.mem_flags.WRITE_ONLY, PROBE_N * 4)
+        cl.Kernel(self.build(_PROBE, []), "probe")(self.queue, (PROBE_N,), None, img, buf)
+        out = np.empty(PROBE_N, np.float32)
+        cl.enqueue_copy(self.queue, out, buf)
+        self.queue.finish()
+        return out
+
+    def _arg(self, typ: str, value):
+        if typ in _VECTOR:
+            v = np.zeros(4 if _VECTOR[typ] >= 3 else 2, np.float32)  # float3 is 16 bytes
+            v[:_VECTOR[typ]] = value
+            return v
+        return np.int32(value) if typ in ("int", "bool") else np.float32(value)
+
+    def run(self, req: RunRequest) -> dict[str, np.ndarray]:
+        cl, (w, h) = self.cl, req.size
+        prog = self.build(req.source, req.options + [f"-D {d}" for d in req.defines])
+        args = []
+        for arr in req.textures.values():   # kernel argument order = declaration order
+            args.append(cl.image_from_array(self.ctx, np.ascontiguousarray(arr, np.float32),
+                                            num_channels=4, mode="r"))
+        args += [self._arg(t, v) for t, v in req.uniforms.values()]
+        bufs = [cl.Buffer(self.ctx, cl.mem_flags.READ_WRITE | cl.mem_flags.COPY_HOST_PTR,
+                          hostbuf=np.zeros((h, w, 4), np.float32)) for _ in req.outputs]
+        args += bufs + [np.array([w, h], np.int32)]
+        kernel = cl.Kernel(prog, req.entry)
+        kernel(self.queue, (w, h), None, *args)
+        out = {}
+        for name, buf in zip(req.outputs, bufs):
+            host = np.empty((h, w, 4), np.float32)
+            cl.enqueue_copy(self.queue, host, buf)
+            out[name] = host
+        self.queue.finish()
+        return out

@@ -1,0 +1,68 @@
+"""water_gerstner's reference (Drobot, seed slides 78-111): Gerstner wave geometry.
+
+Written from the formulas of the sources (numpy float64), never from the templates:
+- Gerstner waves: GPU Gems 1 ch. 1 (M. Finch, "Effective Water Simulation from Physical
+  Models", 2004), eq. 8-9 and 12, with the 2 pi factors the printed copies lost
+  (../shared/TECHNIQUES.md s7): for wave i with amplitude A_i, wavelength L_i, speed s_i and
+  unit direction D_i = (cos a_i, sin a_i), w_i = 2 pi / L_i, phi_i = s_i w_i,
+  theta_i = w_i D_i.(x, y) + phi_i t, C_i = cos theta_i, S_i = sin theta_i,
+  Q_i = Q / (w_i A_i numWaves) and
+      P = (x + sum Q_i A_i D_i.x C_i, y + sum Q_i A_i D_i.y C_i, sum A_i S_i)
+      N = (-sum D_i.x w_i A_i C_i, -sum D_i.y w_i A_i C_i, 1 - sum Q_i w_i A_i S_i).
+  Shore fade-out (slide 81, "wave amplitude is attenuated with vertex distance to sea
+  bottom"): every amplitude is scaled by f = saturate(depth / fade_depth) while Q_i keeps the
+  open-water amplitude (otherwise Q_i A_i = Q / (w_i numWaves) would not fade). N treats f
+  as locally constant, as Finch's normal does for its per-vertex depth. Eq. 12 is exact for
+  one wave and drops the products between waves; the exact normal is cross(dP/dx, dP/dy).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from shadergen.reference import reference, rgba
+
+
+# -- Gerstner waves ----------------------------------------------------------------------
+def gerstner(xy: np.ndarray, depth: np.ndarray, params: dict):
+    """(P, N, fade) at rest positions xy (..., 2): P (..., 3); N (..., 3), not normalized:
+    Finch's eq. 12, or with params["exact_normal"] the cross product of the analytic
+    partial derivatives dP/dx, dP/dy of the summed waves (eq. 10-11)."""
+    n = int(params["waves"])
+    amp, length = np.asarray(params["amplitude"], float), np.asarray(params["wavelength"], float)
+    speed, angle = np.asarray(params["speed"], float), np.asarray(params["direction"], float)
+    q, t = float(params["steepness"]), float(params["time"])
+    f = np.clip(depth / params["fade_depth"], 0.0, 1.0)
+    shape = xy.shape[:-1] + (3,)
+    p, nrm = np.zeros(shape), np.zeros(shape)
+    bx, ty = np.zeros(shape), np.zeros(shape)
+    p[..., :2] = xy
+    nrm[..., 2], bx[..., 0], ty[..., 1] = 1.0, 1.0, 1.0
+    for i in range(n):
+        w = 2.0 * np.pi / length[i]
+        phi = speed[i] * w
+        d = np.array([np.cos(angle[i]), np.sin(angle[i])])
+        theta = w * (xy @ d) + phi * t
+        c, s = np.cos(theta), np.sin(theta)
+        qi = q / (w * amp[i] * n)
+        a = f * amp[i]                                   # the faded amplitude
+        p[..., 0] += qi * a * d[0] * c
+        p[..., 1] += qi * a * d[1] * c
+        p[..., 2] += a * s
+        nrm[..., 0] -= d[0] * w * a * c
+        nrm[..., 1] -= d[1] * w * a * c
+        nrm[..., 2] -= qi * w * a * s
+        for grad, k in ((bx, 0), (ty, 1)):               # d/dx (k = 0), d/dy (k = 1)
+            grad[..., 0] -= qi * w * a * d[0] * d[k] * s
+            grad[..., 1] -= qi * w * a * d[1] * d[k] * s
+            grad[..., 2] += w * a * d[k] * c
+    if params.get("exact_normal", False):
+        nrm = np.cross(bx, ty)
+    return p, nrm, f
+
+
+@reference("water_gerstner")
+def water_gerstner(inputs: dict, params: dict) -> dict:
+    g = inputs["grid"].astype(np.float64)
+    p, nrm, f = gerstner(g[..., :2], g[..., 2], params)
+    n = nrm / np.linalg.norm(nrm, axis=-1, keepdims=True)
+    return {"position": np.concatenate([p, f[..., None]], -1), "normal": rgba(n)}

@@ -1,0 +1,18 @@
+"""water_surface (catalogue section 7, seed slides 78-111): the example scene, every water
+technique's material, validates on every target; each technique's behaviour is tested in its
+own folder. Validation of every technique on every target is tests/test_catalogue.py's."""
+from __future__ import annotations
+
+from shadergen import api
+from shadergen.target import targets
+from shadergen.testing import EXAMPLES, require_runner
+
+
+def test_the_example_scene_validates():
+    for t in targets().values():
+        require_runner(t.runner)
+    report = api.validate_file(EXAMPLES / "water.sg", size=(64, 48))
+    assert report.ok, report.failures
+    assert {c.technique for c in report.cases} == {
+        "water_gerstner", "water_rgbm_encode", "water_rgbm_decode", "water_surface",
+        "water_underwater", "water_caustics", "water_swamp"}
