@@ -8,11 +8,14 @@ cannot start makes the test *skip* with the reason, never pass silently.
 """
 from __future__ import annotations
 
+import functools
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from .runners import BackendUnavailable, get_runner
+from .target import targets
 
 # The checkout's examples (tests run from a checkout; the wheel ships no examples).
 ROOT = Path(__file__).resolve().parents[1]
@@ -140,3 +143,38 @@ def assert_conventions(out: dict, req) -> None:
     for o in "abc":
         assert out[o].shape == (h, w, 4) and out[o].dtype == np.float32
         np.testing.assert_allclose(out[o], exp[o], atol=1 / 256 if o == "b" else 0, err_msg=o)
+
+
+@functools.cache
+def example_report(example: str, backend: str):
+    """`api.validate_file` of examples/<example> on one backend, once per test process."""
+    from . import api
+    return api.validate_file(EXAMPLES / example, backends=[backend])
+
+
+def assert_example_validates(example: str, technique: str, backend: str) -> None:
+    """Every material of examples/<example> that uses `technique` passes on `backend`."""
+    require_runner(targets()[backend].runner)
+    cases = [c for c in example_report(example, backend).cases if c.technique == technique]
+    assert cases, f"examples/{example} does not use {technique}"
+    for c in cases:
+        (b,) = c.backends
+        assert b.status == "ok", (c.material, b.status, b.reason,
+                                  {k: m.max_abs for k, m in b.metrics.items()})
+
+
+def run_on(technique: str, inputs: dict, params: dict, backend: str) -> dict:
+    """`api.run_technique` on `backend` (skipped where its runner cannot start), the inputs
+    taken in the technique's declaration order (the kernel's argument order)."""
+    from . import api
+    from .catalog import techniques
+    require_runner(targets()[backend].runner)
+    ordered = {n: inputs[n] for n in techniques()[technique].inputs}
+    return api.run_technique(technique, ordered, params, backend=backend)
+
+
+def rgba(rgb, a=1.0) -> np.ndarray:
+    """(H, W, 3) colour plus a constant alpha, float32: a hand-made input."""
+    rgb = np.asarray(rgb, np.float32)
+    return np.concatenate([rgb, np.full(rgb.shape[:2] + (1,), a, np.float32)], -1)
+

@@ -11,9 +11,9 @@ import pytest
 from shadergen.testing import EXAMPLES, require_runner
 from shadergen import api
 from shadergen.target import targets
+from shadergen.techniques._testing.hair_strands import W, H, flat
 
 BACKENDS = ["glsl", "glsl_es", "opencl"]       # the example scene's targets
-W, H = 181, 2                      # one angle per pixel column, two rows (not square)
 ANG = np.linspace(-np.pi, np.pi, W)
 
 
@@ -25,14 +25,6 @@ def test_the_example_scene_validates_on_every_backend():
     assert sorted({c.technique for c in report.cases}) == [
         "hair_kajiya_kay", "hair_smart_blur", "hair_ward", "hair_ward_pass", "screen_door"]
     assert report.ran == 3 * 6
-
-
-def _flat(tangent_xyz, shift=0.0, normal=(0.0, 0.0, 1.0)):
-    """Normal n everywhere (hair mask 1), position 0, the given tangents (H, W, 3)."""
-    n = np.broadcast_to(np.array([*normal, 1.0]), (H, W, 4))
-    t = np.concatenate([tangent_xyz, np.full((H, W, 1), shift)], -1)
-    return {"normal": n, "position": np.zeros((H, W, 3)), "tangent": t,
-            "direction_map": np.full((H, W, 3), 0.5), "spec_mask": np.ones((H, W, 1))}
 
 
 def _tangents(ang):
@@ -67,7 +59,7 @@ def _smoothstep(e0, e1, x):
 @pytest.mark.parametrize("backend", sorted(targets()))
 def test_kajiya_kay_peaks_where_t_dot_h_is_zero_and_follows_the_formula(backend):
     require_runner(targets()[backend].runner)
-    inputs = _flat(_tangents(ANG))
+    inputs = flat(_tangents(ANG))
     out = _kk(backend, inputs)
     c = _t_dot_h(inputs)
     # The formula itself: smoothstep(-1, 0, T.H) sin(T, H)^64 (dc amplified by <= 0.61 x 8).
@@ -82,9 +74,9 @@ def test_kajiya_kay_peaks_where_t_dot_h_is_zero_and_follows_the_formula(backend)
 def test_kajiya_kay_tangent_sign_only_changes_the_smoothstep_factor(backend):
     require_runner(targets()[backend].runner)
     ang = np.linspace(-1.4, 1.4, W)        # T.H = cos(ang)/sqrt 2 > 0
-    plus = _kk(backend, _flat(_tangents(ang)))
-    minus = _kk(backend, _flat(-_tangents(ang)))
-    c = _t_dot_h(_flat(_tangents(ang)))          # float16 rounds -T and T alike
+    plus = _kk(backend, flat(_tangents(ang)))
+    minus = _kk(backend, flat(-_tangents(ang)))
+    c = _t_dot_h(flat(_tangents(ang)))          # float16 rounds -T and T alike
     # sin(T, H) is the same for -T; smoothstep(-1, 0, -c) < 1 attenuates the flipped side.
     np.testing.assert_allclose(minus, _smoothstep(-1, 0, -c) * plus, atol=2e-6)
     side = (c > 0.3) & (plus > 1e-4)                # smoothstep(-1, 0, -0.3) = 0.78
@@ -96,12 +88,12 @@ def test_kajiya_kay_shift_moves_the_peak_to_the_shifted_tangent(backend):
     require_runner(targets()[backend].runner)
     ang = np.linspace(0.0, np.pi, W)
     # shift s: (T + s N).H = 0 <=> cos(ang) = -s; the per-strand shift (tangent.w) adds.
-    by_param = _kk(backend, _flat(_tangents(ang)), shift1=0.25)
-    by_texture = _kk(backend, _flat(_tangents(ang), shift=0.25))
+    by_param = _kk(backend, flat(_tangents(ang)), shift1=0.25)
+    by_texture = _kk(backend, flat(_tangents(ang), shift=0.25))
     np.testing.assert_allclose(by_texture, by_param, atol=1e-6)
     peak = ang[np.argmax(by_param)]
     assert abs(np.cos(peak) + 0.25) < 0.02, np.cos(peak)
-    unshifted = ang[np.argmax(_kk(backend, _flat(_tangents(ang))))]
+    unshifted = ang[np.argmax(_kk(backend, flat(_tangents(ang))))]
     assert abs(np.cos(unshifted)) < 0.02
 
 
@@ -109,7 +101,7 @@ def test_kajiya_kay_shift_moves_the_peak_to_the_shifted_tangent(backend):
 @pytest.mark.parametrize("backend", sorted(targets()))
 def test_direction_map_and_uv_rotation_turn_the_tangent_alike(backend, technique):
     require_runner(targets()[backend].runner)
-    base = _flat(_tangents(np.linspace(-1.0, 1.0, W)))
+    base = flat(_tangents(np.linspace(-1.0, 1.0, W)))
     if technique == "hair_ward":
         del base["spec_mask"]
     params = {"camera_pos": [0.3, -0.2, 10.0], "light_pos": [10.0, 2.0, 3.0]}

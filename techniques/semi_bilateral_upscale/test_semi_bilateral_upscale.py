@@ -3,47 +3,20 @@ its targets, no bleeding across object ids, the bilinear fallback; and the bench
 the semi-transparent docs quote (benchmarks/bench_reconstruction.py)."""
 from __future__ import annotations
 
-import functools
-
 import numpy as np
 import pytest
 
-from shadergen import api
-from shadergen.catalog import techniques
 from shadergen.target import targets
 from shadergen.techniques.semi_bilateral_upscale.reference import bilinear_upscale
-from shadergen.testing import EXAMPLES, ROOT, require_runner
+from shadergen.testing import assert_example_validates, rgba, ROOT, run_on
 
 EXAMPLE_TARGETS = ("glsl", "opencl")      # examples/semi_transparent.sg's `targets`
-
-
-@functools.cache
-def _report(backend: str):
-    return api.validate_file(EXAMPLES / "semi_transparent.sg", backends=[backend])
-
-
-def _run(technique, inputs, params, backend):
-    """Run with `inputs` in declaration order (it is the kernel's argument order)."""
-    require_runner(targets()[backend].runner)
-    ordered = {n: inputs[n] for n in techniques()[technique].inputs}
-    return api.run_technique(technique, ordered, params, backend=backend)
-
-
-def _rgba(rgb, a=1.0):
-    rgb = np.asarray(rgb, np.float32)
-    return np.concatenate([rgb, np.full(rgb.shape[:2] + (1,), a, np.float32)], -1)
 
 
 @pytest.mark.parametrize("backend", EXAMPLE_TARGETS)
 @pytest.mark.parametrize("technique", ["semi_bilateral_upscale"])
 def test_validation_passes(technique, backend):
-    require_runner(backend)
-    cases = [c for c in _report(backend).cases if c.technique == technique]
-    assert cases, f"examples/semi_transparent.sg does not use {technique}"
-    for c in cases:
-        (b,) = c.backends
-        assert b.status == "ok", (c.material, b.status, b.reason,
-                                  {k: m.max_abs for k, m in b.metrics.items()})
+    assert_example_validates("semi_transparent.sg", technique, backend)
 
 
 def _half(a):
@@ -60,7 +33,7 @@ def _id_edge_inputs(w, h, edge_x):
         geom = np.zeros((n_h, n_w, 4), np.float32)
         geom[..., 2], geom[..., 3] = 1.0, 5.0
         color = np.where(oid[..., None] > 0.5, [0.1, 0.2, 1.0], [1.0, 0.3, 0.1])
-        return geom, _rgba(np.repeat(oid[..., None], 3, -1)), _half(_rgba(color))
+        return geom, rgba(np.repeat(oid[..., None], 3, -1)), _half(rgba(color))
     geom, oid, color = level(w, h, np.arange(w) + 0.5)
     geom_lo, oid_lo, color_lo = level(w // 2, h // 2, 2.0 * np.arange(w // 2) + 1.0)
     return {"geom": geom, "obj_id": oid, "color_lo": color_lo, "geom_lo": geom_lo,
@@ -72,7 +45,7 @@ def _id_edge_inputs(w, h, edge_x):
 def test_bilateral_upscale_does_not_bleed_across_an_object_id_edge(backend, edge_x):
     w, h = 32, 8
     inputs, truth = _id_edge_inputs(w, h, edge_x)
-    out = _run("semi_bilateral_upscale", inputs, {}, backend)["color"]
+    out = run_on("semi_bilateral_upscale", inputs, {}, backend)["color"]
     assert np.abs(out[..., :3] - truth[..., :3]).max() <= 1e-6
     # The test can fail: a plain bilinear upscale of the same buffer does bleed.
     plain = bilinear_upscale(inputs["color_lo"][..., :3], (w, h))
@@ -85,7 +58,7 @@ def test_bilateral_falls_back_to_bilinear_where_no_tap_shares_the_id(backend):
     inputs, _ = _id_edge_inputs(w, h, 100)          # one object everywhere ...
     inputs["obj_id"][3, 5, :3] = 7.0                  # ... but a 1-pixel one absent at 1/4 res
     inputs["color_lo"][..., 0] = _half(np.linspace(0.0, 1.0, w // 2))
-    out = _run("semi_bilateral_upscale", inputs, {}, backend)["color"]
+    out = run_on("semi_bilateral_upscale", inputs, {}, backend)["color"]
     plain = bilinear_upscale(inputs["color_lo"][..., :3], (w, h))
     assert np.isfinite(out).all()
     assert abs(out[3, 5, 0] - plain[3, 5, 0]) <= 1e-6

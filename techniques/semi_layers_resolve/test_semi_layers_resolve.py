@@ -3,48 +3,23 @@ its targets, every pattern (and the G-buffer write, and the checkerboard resolve
 sizes, exact reconstruction of a constant field, no branching."""
 from __future__ import annotations
 
-import functools
-
 import numpy as np
 import pytest
 
 from shadergen import api
 from shadergen.catalog import techniques
 from shadergen.target import targets
-from shadergen.testing import EXAMPLES, require_runner
+from shadergen.testing import assert_example_validates, rgba, run_on
 
 EXAMPLE_TARGETS = ("glsl", "opencl")      # examples/semi_transparent.sg's `targets`
 # The talk's quality ratios per 2x2 quad (slide 34), in quarters, layer 0 = the solid.
 RATIOS = {0: (3, 1), 1: (2, 2), 2: (2, 1, 1), 3: (1, 1, 1, 1)}
 
 
-@functools.cache
-def _report(backend: str):
-    return api.validate_file(EXAMPLES / "semi_transparent.sg", backends=[backend])
-
-
-def _run(technique, inputs, params, backend):
-    """Run with `inputs` in declaration order (it is the kernel's argument order)."""
-    require_runner(targets()[backend].runner)
-    ordered = {n: inputs[n] for n in techniques()[technique].inputs}
-    return api.run_technique(technique, ordered, params, backend=backend)
-
-
-def _rgba(rgb, a=1.0):
-    rgb = np.asarray(rgb, np.float32)
-    return np.concatenate([rgb, np.full(rgb.shape[:2] + (1,), a, np.float32)], -1)
-
-
 @pytest.mark.parametrize("backend", EXAMPLE_TARGETS)
 @pytest.mark.parametrize("technique", ["semi_layers_resolve"])
 def test_validation_passes(technique, backend):
-    require_runner(backend)
-    cases = [c for c in _report(backend).cases if c.technique == technique]
-    assert cases, f"examples/semi_transparent.sg does not use {technique}"
-    for c in cases:
-        (b,) = c.backends
-        assert b.status == "ok", (c.material, b.status, b.reason,
-                                  {k: m.max_abs for k, m in b.metrics.items()})
+    assert_example_validates("semi_transparent.sg", technique, backend)
 
 
 @pytest.mark.parametrize("backend", sorted(targets()))
@@ -55,7 +30,7 @@ def test_every_pattern_validates_including_odd_sizes(backend):
                                     ("semi_layers_gbuffer", {"pattern": 0, "layer": 1}, (16, 16)),
                                     ("semi_checker_resolve", {"phase": 0}, (31, 9))):
         inputs = api.default_inputs(technique, size)
-        out = _run(technique, inputs, params, backend)
+        out = run_on(technique, inputs, params, backend)
         ref = api.run_reference(technique, inputs, params)
         tol = techniques()[technique].tolerance.max_abs
         for name in ref:
@@ -69,11 +44,11 @@ CONSTANT = np.float16([0.3, 0.7, 1.25]).astype(np.float32)   # exact in the half
 @pytest.mark.parametrize("backend", sorted(targets()))
 def test_layer_reconstruction_is_exact_on_a_constant_field(backend):
     w, h = 12, 10
-    const = _rgba(np.broadcast_to(CONSTANT, (h, w, 3)))
-    mats = {f"layer{k}": _rgba(np.full((h, w, 3), 1.0), 0.4) for k in (1, 2, 3)}
-    inputs = {"accum": const, "solid": _rgba(np.ones((h, w, 3))), **mats}
+    const = rgba(np.broadcast_to(CONSTANT, (h, w, 3)))
+    mats = {f"layer{k}": rgba(np.full((h, w, 3), 1.0), 0.4) for k in (1, 2, 3)}
+    inputs = {"accum": const, "solid": rgba(np.ones((h, w, 3))), **mats}
     for pattern, ratio in RATIOS.items():
-        out = _run("semi_layers_resolve", inputs, {"pattern": pattern}, backend)
+        out = run_on("semi_layers_resolve", inputs, {"pattern": pattern}, backend)
         for k in range(len(ratio)):
             # A weighted mean of equal samples: only the division rounds (<= 3 ULP).
             err = np.abs(out[f"light{k}"][..., :3] - CONSTANT) / CONSTANT
