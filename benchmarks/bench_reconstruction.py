@@ -15,7 +15,7 @@ prints how far each reconstruction lands from the ground truth rendered at every
 Errors are absolute, in the buffers' linear HDR units (values up to ~1.6). "edges" = pixels
 within 1 pixel of an object-id or coverage discontinuity; "smooth" = the others.
 
-    python benchmarks/bench_reconstruction.py [--size 256] [--backend reference|glsl|opencl]
+    python benchmarks/bench_reconstruction.py [--size 256] [--backend reference|TARGET]
 
 With --backend the reconstructions run on that backend (same figures up to the techniques'
 tolerances); the default evaluates the float64 references.
@@ -32,6 +32,7 @@ from shadergen.catalog import techniques
 from shadergen.inputs import semi_scene as st
 from shadergen.techniques.semi_bilateral_upscale.reference import bilinear_upscale
 from shadergen.tables.semi import LAYER_PATTERNS
+from shadergen.target import targets
 
 
 def rgba(a) -> np.ndarray:
@@ -299,7 +300,7 @@ def write_pictures(folder, run: Runner, checker: dict, layers: dict, upscale: di
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--size", type=int, default=256, help="square image size (even)")
-    ap.add_argument("--backend", default="reference", choices=["reference", "glsl", "opencl"])
+    ap.add_argument("--backend", default="reference", choices=["reference", *sorted(targets())])
     ap.add_argument("--pictures", metavar="DIR",
                     help="also write the docs' pictures (docs/img/semi_*.png) to DIR")
     args = ap.parse_args(argv)

@@ -59,7 +59,7 @@ def main() -> int:
     if args.no_disk_caches:     # read by the drivers when the runners start, below
         os.environ.update(MESA_SHADER_CACHE_DISABLE="true", POCL_KERNEL_CACHE="0")
     size = tuple(int(x) for x in args.size.lower().split("x"))
-    backends = args.backend or ["glsl", "opencl"]
+    backends = args.backend or sorted(targets())
     for b in backends:
         try:
             print(f"{b}: {get_runner(targets()[b].runner).describe()}")
