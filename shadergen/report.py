@@ -194,6 +194,9 @@ def _case_html(case: CaseResult, images: dict, anchor: str) -> str:
             cls = "skip" if b.status == "skipped" else "fail"
             parts.append(f'<p class="{cls}">{html.escape(b.target)}: {b.status.upper()}: '
                          f"</p><pre>{html.escape(b.reason)}</pre>")
+            if b.log:      # the compiler's whole log; the reason holds its first errors
+                parts.append(f"<details><summary>{html.escape(b.target)}: compiler log"
+                             f"</summary><pre>{html.escape(b.log)}</pre></details>")
     rows = [_metrics_row(f"{b.target} vs reference", o, m)
             for b in case.backends for o, m in b.metrics.items()]
     rows += [_metrics_row(k.rsplit(":", 1)[0], k.rsplit(":", 1)[1], m)

@@ -6,6 +6,8 @@ filter with 8-bit sub-texel weights where llvmpipe and PoCL use float weights.
 """
 from __future__ import annotations
 
+import json
+
 import numpy as np
 import pytest
 from click.testing import CliRunner
@@ -61,6 +63,11 @@ def test_a_planted_syntax_error_shows_the_compilers_own_message(tmp_path, target
     text = r.output[r.output.index("compile failed:"):]
     assert "undeclared_name" in text and "error" in text.lower(), text[:600]
     assert "BUILD_PROGRAM_FAILURE" not in text
+    # the whole log goes in the report (JSON and HTML)
+    r = CliRunner().invoke(main, ["validate", str(dest), "--report", str(tmp_path / "rep")])
+    (b,) = json.loads((tmp_path / "rep" / "report.json").read_text())["cases"][0]["backends"]
+    assert b["status"] == "error" and "undeclared_name" in b["log"]
+    assert "compiler log" in (tmp_path / "rep" / "report.html").read_text()
 
 
 @pytest.mark.parametrize("target", every_target())
