@@ -64,8 +64,10 @@ def _variant(technique: str, target: str, params: dict | None) -> Variant:
 
 
 def default_inputs(technique: str, size=DEFAULT_SIZE, seed: int = 0) -> dict[str, np.ndarray]:
-    """The procedural inputs validation uses for this technique at `size` (width, height)."""
-    return make_inputs(_technique(technique).inputs, tuple(size), seed)
+    """The procedural inputs validation uses for this technique at `size` (width, height);
+    the caller's own copies (validation shares read-only ones)."""
+    return {n: a.copy() for n, a in make_inputs(_technique(technique).inputs, tuple(size),
+                                                   seed).items()}
 
 
 def prepare_inputs(technique: str, inputs: dict[str, np.ndarray],

@@ -229,8 +229,10 @@ def _markdown_summary(report) -> str:
     for c in report.cases:
         row = worst.setdefault(c.technique, {})
         for b in c.backends:
-            if b.status not in ("ok", "skipped"):
+            if b.status == "error" or any(not m.ok for m in b.metrics.values()):
                 failed.add((c.technique, b.target))
+            if b.hardware_gated and any(not m.ok for m in b.hardware.values()):
+                failed.add((c.technique, f"{b.target} hw-filter{_bits(b)}"))
             for m in b.metrics.values():
                 row[b.target] = max(row.get(b.target, 0.0), m.max_abs)
                 row["tol"] = max(row.get("tol", 0.0), m.tolerance)
@@ -369,7 +371,7 @@ def validate(source, scene, backends, size, seed, as_json, report_dir, device_sp
       shadergen validate examples/showcase.sg --size 256x256 --report out/report
       shadergen validate out/showcase --backend opencl --device opencl=pocl:0
     """
-    from .validate import count_cases, validate_pack
+    from .validate import count_cases, default_jobs, validate_pack
     p = Path(source)
     if p.is_dir() or p.name == "manifest.json":
         pack = load_pack(p)
@@ -386,8 +388,10 @@ def validate(source, scene, backends, size, seed, as_json, report_dir, device_sp
     only = list(backends) or None
     bar = _Progress(count_cases(pack, only), progress)
     try:
-        report = validate_pack(pack, _size(size), only, seed, progress=bar, devices=devices,
-                               jobs=jobs or None, keep_images=report_dir is not None)
+        size_ = _size(size) or tuple(pack.resolution)
+        report = validate_pack(pack, size_, only, seed, progress=bar, devices=devices,
+                               jobs=jobs or default_jobs(size_, count_cases(pack, only)),
+                               keep_images=report_dir is not None)
     finally:
         bar.close()
     if report_dir:

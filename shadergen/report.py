@@ -199,6 +199,10 @@ def _case_html(case: CaseResult, images: dict, anchor: str) -> str:
                              f"</summary><pre>{html.escape(b.log)}</pre></details>")
     rows = [_metrics_row(f"{b.target} vs reference", o, m)
             for b in case.backends for o, m in b.metrics.items()]
+    rows += [_metrics_row(f"{b.target} hardware filter vs reference"
+                          + ("" if b.hardware_gated else f" ({b.subtexel_bits}-bit, measured)"),
+                          o, m)
+             for b in case.backends for o, m in b.hardware.items()]
     rows += [_metrics_row(k.rsplit(":", 1)[0], k.rsplit(":", 1)[1], m)
              for k, m in case.cross.items()]
     if rows:

@@ -31,17 +31,23 @@ _COMMENT = r"(//[^\n]*|/\*.*?\*/)"
 _FLOAT_LITERAL = re.compile(
     _COMMENT + r"|(?<![\w.])((?:\d+\.\d*|\.\d+)(?:[eE][+-]?\d+)?|\d+[eE][+-]?\d+)(?![\w.])",
     re.S)
+_COMMENT_AT = re.compile(r"//[^\n]*|/\*.*?\*/", re.S)
 # A function call's name.
 _CALL = re.compile(_COMMENT + r"|\b([A-Za-z_]\w*)(?=\s*\()", re.S)
 
 
 def _matching_paren(source: str, open_: int) -> int:
-    """Index of the ')' closing the '(' at `open_`."""
-    depth = 0
-    for i in range(open_, len(source)):
+    """Index of the ')' closing the '(' at `open_`, parentheses in comments not counted."""
+    depth, i = 0, open_
+    while i < len(source):
+        m = _COMMENT_AT.match(source, i)
+        if m:
+            i = m.end()
+            continue
         depth += {"(": 1, ")": -1}.get(source[i], 0)
         if depth == 0:
             return i
+        i += 1
     raise ValueError(f"unbalanced parenthesis at offset {open_}")
 
 

@@ -200,6 +200,7 @@ def _run_backend(e: PackEntry, inputs, size, ref, device: str | None,
         req = request_for(v, e.source, inputs, size)
         hardware = runner.run(req)
         exact = runner.run(replace(req, defines=[EXACT_FILTERING])) if linear else hardware
+        bits = runner.subtexel_bits() if linear else None
     except CompileError as err:
         return BackendResult(v.target.name, "error",
                              "compile failed:\n" + "\n".join(err.head()), runner.describe(),
@@ -218,7 +219,7 @@ def _run_backend(e: PackEntry, inputs, size, ref, device: str | None,
     r = BackendResult(v.target.name, "ok", "", runner.describe(), against_reference(exact),
                       exact, seconds, v.file)
     if linear:
-        r.hardware, r.subtexel_bits = against_reference(hardware), runner.subtexel_bits()
+        r.hardware, r.subtexel_bits = against_reference(hardware), bits
     gated = list(r.metrics.values()) + (list(r.hardware.values()) if r.hardware_gated else [])
     r.status = "ok" if all(m.ok for m in gated) else "fail"
     return r
@@ -300,18 +301,22 @@ def default_jobs(size: tuple[int, int], cases: int) -> int:
     ~1 s, costs more than it saves)."""
     if cases < 2 or size[0] * size[1] < 256 * 256:
         return 1
-    return min(cases, os.cpu_count() or 1)
+    return min(cases, len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity")
+               else os.cpu_count() or 1)
 
 
 def validate_pack(pack: Pack, size: tuple[int, int] | None = None,
                   targets: list[str] | None = None, seed: int = 0,
                   progress=None, devices: dict[str, str] | None = None,
-                  jobs: int | None = None, keep_images: bool = True) -> Report:
+                  jobs: int = 1, keep_images: bool = True) -> Report:
     """Validate every case of `pack` at `size` (default: the pack's resolution) on `targets`
     (default: all it has); `devices` maps a target name to a device spec (runners.base);
     `progress(case)` is called after each case. `jobs` worker processes validate cases side
-    by side (None: default_jobs; each opens its own contexts on the same devices); with
-    `keep_images` False, workers return figures without the arrays (no report images)."""
+    by side (default 1: in this process; the CLI's --jobs 0 takes default_jobs). Workers are
+    spawned: a script calling this with jobs > 1 needs the `if __name__ == "__main__":`
+    guard, and what it patched in its own process is not in theirs; each opens its own
+    contexts on the same devices. With `keep_images` False, workers return figures without
+    the arrays (no report images)."""
     t0 = time.perf_counter()
     size = tuple(size or pack.resolution)
     for e in pack.entries:
@@ -322,7 +327,7 @@ def validate_pack(pack: Pack, size: tuple[int, int] | None = None,
                        e.variant.span, hint=f"use --size {max(size[0], need[0])}x"
                        f"{max(size[1], need[1])} or larger", code="E-size")
     groups = list(_groups(pack, targets).values())
-    jobs = default_jobs(size, len(groups)) if jobs is None else max(1, jobs)
+    jobs = max(1, jobs)
     cases = []
     if jobs == 1:
         results = (validate_case(entries, size, seed, devices, pack.error_budget)

@@ -19,7 +19,7 @@ from shadergen.ir import ParamValue
 from shadergen.pack import Pack, PackEntry, write_pack
 from shadergen.plan import Variant
 from shadergen.render import render_variant, technique_text
-from shadergen.runners.base import Runner, probe_fractions, subtexel_bits
+from shadergen.runners.base import Runner, probe_fractions, subtexel_bits, with_defines
 from shadergen.target import targets
 from shadergen.validate import EXACT_FILTERING, validate_pack
 
@@ -130,3 +130,26 @@ def test_the_exact_form_is_what_validation_gates_for_every_linear_technique(targ
     for c in report.cases:
         b = c.backends[0]
         assert b.hardware and b.hardware_gated, c.technique
+
+
+def test_a_failing_filter_probe_is_that_backends_error_not_a_crash(monkeypatch):
+    def broken(self):
+        raise RuntimeError("driver lost")
+    runner_for("glsl")
+    monkeypatch.setattr(Runner, "subtexel_bits", broken)
+    report = validate_pack(Pack("hw", SIZE, [_entry("jitter_disk_blur", "glsl")]), SIZE)
+    (b,) = report.cases[0].backends
+    assert not report.ok and b.status == "error" and "driver lost" in b.reason
+
+
+def test_defines_go_after_version_even_behind_comments():
+    src = "// header\n\n  #version 450 core\nvoid main() {}\n"
+    out = with_defines(src, [EXACT_FILTERING])
+    assert out.index("#version") < out.index(f"#define {EXACT_FILTERING}")
+    assert with_defines("kernel void k() {}", ["A"]).startswith("#define A\n")
+
+
+def test_constructor_rewrite_ignores_parentheses_in_comments():
+    cl = targets()["opencl"]
+    assert cl.construct_calls("vec3(a, /* ) */ b);") == "((float3)(a, /* ) */ b));"
+    assert cl.construct_calls("vec3(a, // (\n b);") == "((float3)(a, // (\n b));"

@@ -8,6 +8,7 @@ index (``egl``, ``egl:1``, ``:1``), for OpenCL a platform-name substring and a d
 from __future__ import annotations
 
 import os
+import re
 
 from dataclasses import dataclass, field
 
@@ -112,13 +113,16 @@ class Runner:
         return self._subtexel_bits
 
 
+_VERSION_LINE = re.compile(r"^[ \t]*#[ \t]*version[^\n]*(\n|$)", re.M)
+
+
 def with_defines(source: str, defines: list[str]) -> str:
     """`source` with `#define NAME` lines after its #version line (GLSL requires #version
     first), or at the top where it has none."""
     if not defines:
         return source
     lines = "".join(f"#define {d}\n" for d in defines)
-    head, sep, rest = source.partition("\n")
-    if head.lstrip().startswith("#version"):
-        return head + sep + lines + rest
+    m = _VERSION_LINE.search(source)
+    if m:                     # comments and blank lines may come before #version
+        return source[:m.end()] + lines + source[m.end():]
     return lines + source
