@@ -467,7 +467,8 @@ def list_(as_json, markdown):
 @click.option("--values", help="Comma-separated values (default: the declared ones).")
 @click.option("--truth", type=float, help="The setting the others are measured against.")
 @click.option("--size", default="256x256", show_default=True, help="Image size WIDTHxHEIGHT.")
-@click.option("--backend", "backends", multiple=True, help="Targets to time (default: every target whose runner can start).")
+@click.option("--backend", "backends", multiple=True,
+              help="Targets to time (default: every target whose runner can start).")
 @click.option("--repeat", default=5, show_default=True, type=click.IntRange(1, 1000),
               help="Timed runs per value (the fastest counts).")
 @click.option("--json", "as_json", is_flag=True, help="Print the result as JSON.")

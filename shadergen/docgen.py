@@ -6,10 +6,12 @@ fails when the committed page is stale (tests/test_docs.py).
 
 The page is techniques/_docs/intro.md, then one part per section of
 techniques/_docs/sections.toml: its text (techniques/_docs/<section>.md) with, at its
-``<!-- techniques -->`` line, the ``doc.md`` of every technique of the section's categories,
-in the section's `order`, then the others by seed slides and name. ``<!-- catalogue -->`` in any part becomes the
-`shadergen list --markdown` table. Measured figures (which vary by machine) are not
-generated: they are text of techniques/_docs/*.md, refreshed by the command beside them.
+``<!-- techniques -->`` line, the ``doc.md`` of every technique of the section's categories
+(in the section's `order`, then the others by seed slides and name), and at its
+``<!-- section table -->`` line a table of them (slot, models, title, slides).
+``<!-- catalogue -->`` in any part becomes the `shadergen list --markdown` table. Measured
+figures (which vary by machine) are not generated: they are text of techniques/_docs/*.md,
+refreshed by the command beside them.
 """
 from __future__ import annotations
 

@@ -73,17 +73,32 @@ def catalog_variants(tech: Technique) -> list[Variant]:
     return out
 
 
+def check_forms(t: Target, source: str, what: str, stage: str | None,
+                linear: bool) -> StrictResult:
+    """check_source, and for a technique that filters linearly its exact-filtering form too
+    (the same file with SG_EXACT_FILTERING defined: validation runs both)."""
+    r = check_source(t, source, what, stage)
+    if linear and r.ok:
+        from .runners.base import with_defines
+        from .validate import EXACT_FILTERING
+        exact = check_source(t, with_defines(source, [EXACT_FILTERING]), what, stage)
+        if not exact.ok:
+            return StrictResult(t.name, what, False, f"with {EXACT_FILTERING}:\n{exact.log}")
+    return r
+
+
 def check_variant(v: Variant) -> StrictResult:
     label = f"{v.technique.name} ({'uniforms' if v.uniforms else 'folded'})"
-    return check_source(v.target, render_variant(v), label,
-                        v.target.stage_for(v.technique.stage))
+    return check_forms(v.target, render_variant(v), label,
+                       v.target.stage_for(v.technique.stage), v.technique.filters_linearly)
 
 
 def check_pack_folder(folder: Path) -> list[StrictResult]:
     """Strict-check every source file of a pack on disk (as shipped), each for its stage."""
     from .pack import load_pack
-    return [check_source(e.variant.target, e.source, e.variant.file,
-                         e.variant.target.stage_for(e.variant.technique.stage))
+    return [check_forms(e.variant.target, e.source, e.variant.file,
+                        e.variant.target.stage_for(e.variant.technique.stage),
+                        e.variant.technique.filters_linearly)
             for e in load_pack(folder).entries]
 
 
@@ -96,5 +111,5 @@ def check_stage(t: Target, body: str, stage: str, textures=(), outputs=("out",),
     return check_source(t, src, f"<{stage} entry>", stage)
 
 
-__all__ = ["StrictResult", "ToolMissing", "catalog_variants", "check_pack_folder",
+__all__ = ["StrictResult", "ToolMissing", "catalog_variants", "check_forms", "check_pack_folder",
            "check_source", "check_stage", "check_variant", "checker"]

@@ -5,8 +5,8 @@ trying and the `truth` setting the others are measured against). For each value 
 is generated and run on every backend on the validation inputs, timed over repeated runs, and
 its output compared with the float64 reference at the truth setting: the error a user accepts
 for the time saved. By default every target whose runner can start here is timed (the others
-are listed as skipped, with the reason). The reference at the same value is compared too, so the algorithmic error
-(fewer taps) and the backend's arithmetic error show apart.
+are listed as skipped, with the reason). The reference at the same value is compared too, so
+the algorithmic error (fewer taps) and the backend's arithmetic error show apart.
 """
 from __future__ import annotations
 

@@ -16,7 +16,6 @@ import pytest
 from click.testing import CliRunner
 
 from shadergen import ir
-from shadergen.catalog import _load, techniques
 from shadergen.cli import main
 from shadergen.dsl import check_file, check_source
 from shadergen.dsl.fmt import format_source

@@ -153,3 +153,17 @@ def test_constructor_rewrite_ignores_parentheses_in_comments():
     cl = targets()["opencl"]
     assert cl.construct_calls("vec3(a, /* ) */ b);") == "((float3)(a, /* ) */ b));"
     assert cl.construct_calls("vec3(a, // (\n b);") == "((float3)(a, // (\n b));"
+
+
+@pytest.mark.parametrize("target", every_target())
+def test_the_strict_check_compiles_the_exact_filtering_form_too(target):
+    from shadergen.strict import check_forms, check_source
+    from shadergen.testing import strict_or_skip
+    e = _entry("jitter_disk_blur", target)
+    t, stage = e.variant.target, e.variant.target.stage_for(e.variant.technique.stage)
+    broken = e.source.replace(f"#ifdef {EXACT_FILTERING}\n",
+                              f"#ifdef {EXACT_FILTERING}\nundeclared_type sg_x;\n", 1)
+    assert broken != e.source
+    assert strict_or_skip(check_source, t, broken, "hw", stage).ok      # the branch is off
+    r = strict_or_skip(check_forms, t, broken, "both", stage, True)
+    assert not r.ok and EXACT_FILTERING in r.log
