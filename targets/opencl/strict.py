@@ -77,7 +77,12 @@ def check(t, source: str, stage: str | None = None) -> tuple[bool, str]:
         runner.build(source, options)
     except CompileError as e:
         problems.append(str(e))
-    ok, log = check_clang(t, source)
+    try:
+        ok, log = check_clang(t, source)
+    except ToolMissing:
+        if problems:          # what the platform build and the scan found still counts
+            return False, "\n".join(problems + ["(clang, the second front end, is missing)"])
+        raise
     if not ok:
         problems.append("clang -x cl: " + log.strip())
     return not problems, "\n".join(problems)
