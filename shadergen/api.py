@@ -45,6 +45,10 @@ def _variant(technique: str, target: str, params: dict | None) -> Variant:
     t = _technique(technique)
     if target not in targets():
         raise fail(f"unknown backend {target!r}", hint="targets: " + ", ".join(targets()))
+    if not targets()[target].emits(technique):
+        raise fail(f"target {target} has no form of {technique}",
+                   hint="targets emitting it: " + ", ".join(
+                       n for n, tg in targets().items() if tg.emits(technique)))
     params = dict(params or {})
     unknown = set(params) - set(t.params)
     if unknown:
@@ -115,7 +119,8 @@ def run_technique(technique: str, inputs: dict[str, np.ndarray] | None = None,
     (H, W, 4) float32, row 0 = pixel y 0. Raises BackendUnavailable when the backend cannot
     start, CompileError when it rejects the source."""
     if backend is None:
-        backend = next((n for n, t in sorted(targets().items()) if can_start(t.runner)), None)
+        backend = next((n for n, t in sorted(targets().items())
+                        if t.emits(technique) and can_start(t.runner)), None)
         if backend is None:
             raise BackendUnavailable("no target's runner can start here")
     v = _variant(technique, backend, params)
@@ -146,7 +151,7 @@ def validate_technique(technique: str, params: dict | None = None,
                        devices: dict[str, str] | None = None) -> CaseResult:
     """Validate one technique as `shadergen validate` does (procedural inputs, every backend
     vs the reference and vs each other); `.ok`, `.backends[i].metrics`, `.cross`."""
-    names = backends or [n for n, t in targets().items() if t.runner]
+    names = backends or [n for n, t in targets().items() if t.runner and t.emits(technique)]
     entries = []
     for b in names:
         v = _variant(technique, b, params)

@@ -198,6 +198,8 @@ def build(file, scene, out_dir, only, depfile, show_plan, allow_outside_imports)
     _print_warnings(prog)
     sc = prog.scene(scene)
     plan = make_plan(sc, _targets(only))
+    for note in plan.notes:
+        click.echo(f"note: {note}", err=True)
     if show_plan:
         click.echo(json.dumps(plan.to_json(), indent=2))
     dest = write_pack(build_pack(plan), Path(out_dir) / sc.name)
@@ -378,7 +380,11 @@ def validate(source, scene, backends, size, seed, as_json, report_dir, device_sp
     else:
         prog = check_file(source, allow_outside_imports=allow_outside_imports)
         _print_warnings(prog, as_json)
-        pack = build_pack(make_plan(prog.scene(scene)))
+        plan = make_plan(prog.scene(scene))
+        if not as_json:
+            for note in plan.notes:
+                click.echo(f"note: {note}", err=True)
+        pack = build_pack(plan)
     have = sorted({e.variant.target.name for e in pack.entries})
     for b in backends:
         if b not in have:
@@ -444,9 +450,11 @@ def list_(as_json, markdown):
     Example:
       shadergen list --json | jq '.[].name'
     """
-    tnames = sorted(targets())
+    def emitted_by(t) -> list[str]:      # the targets with a form of t (Target.emits)
+        return [n for n, tg in sorted(targets().items()) if tg.emits(t.name)]
     if as_json:
-        click.echo(json.dumps([t.to_json(tnames) for t in techniques().values()], indent=2))
+        click.echo(json.dumps([t.to_json(emitted_by(t)) for t in techniques().values()],
+                              indent=2))
         return
     if markdown:
         click.echo(catalogue_markdown())
@@ -454,6 +462,7 @@ def list_(as_json, markdown):
     for t in techniques().values():
         click.echo(f"{t.name}  [{t.category}]  slides {', '.join(map(str, t.seed_slides))}")
         click.echo(f"    {t.title}")
+        click.echo(f"    targets: {', '.join(emitted_by(t))}")
         for p in t.params.values():
             rng = f" in [{p.range[0]:g}, {p.range[1]:g}]" if p.range else ""
             unit = f" {p.unit}" if p.unit else ""

@@ -7,7 +7,7 @@ read) are planned once per scene, however many materials read them.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from . import ir
 from .catalog import Technique, techniques
@@ -62,6 +62,9 @@ def uniform_name(param: str) -> str:
 class Plan:
     scene: ir.Scene
     variants: list[Variant]
+    # one line per target that the scene asks for but that lacks some of its techniques
+    # (target.toml `techniques`): those variants are not planned
+    notes: list[str] = field(default_factory=list)
 
     @property
     def techniques(self) -> list[str]:
@@ -108,4 +111,12 @@ def make_plan(scene: ir.Scene, only_targets: list[str] | None = None) -> Plan:
         t = cat[name]
         defaults = {n: ir.ParamValue(n, p.type, p.default) for n, p in t.params.items()}
         variants += [Variant(SCENE_PASS, t.slot, t, tgt[tn], defaults, span) for tn in names]
-    return Plan(scene, variants)
+    # a target emits only the techniques it has a form of (Target.emits): the rest is noted
+    notes = []
+    for tn in names:
+        lacking = sorted({v.technique.name for v in variants
+                          if v.target.name == tn and not v.target.emits(v.technique.name)})
+        if lacking:
+            notes.append(f"target {tn} has no form of {', '.join(lacking)}: not emitted for "
+                         f"{tn} (targets/{tgt[tn].folder.name}/target.toml `techniques`)")
+    return Plan(scene, [v for v in variants if v.target.emits(v.technique.name)], notes)

@@ -64,9 +64,12 @@ def default_variant(tech: Technique, t: Target, uniforms: bool) -> Variant:
 
 
 def catalog_variants(tech: Technique) -> list[Variant]:
-    """What the strict check renders for one technique: every target, folded and uniform."""
+    """What the strict check renders for one technique: every target that emits it
+    (Target.emits), folded and uniform."""
     out = []
     for t in targets().values():
+        if not t.emits(tech.name):
+            continue
         out.append(default_variant(tech, t, False))
         if any(p.uniform for p in tech.params.values()):
             out.append(default_variant(tech, t, True))

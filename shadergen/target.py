@@ -32,6 +32,9 @@ _FLOAT_LITERAL = re.compile(
     _COMMENT + r"|(?<![\w.])((?:\d+\.\d*|\.\d+)(?:[eE][+-]?\d+)?|\d+[eE][+-]?\d+)(?![\w.])",
     re.S)
 _COMMENT_AT = re.compile(r"//[^\n]*|/\*.*?\*/", re.S)
+# A swizzle after a value (name, call or index): `.xy`, `.rgb`, `.a` (not a call already).
+_SWIZZLE = re.compile(_COMMENT + r"|(?<=[\w)\]])\.([xyzw]{1,4}|[rgba]{1,4})\b(?!\s*\()", re.S)
+_RGBA = str.maketrans("rgba", "xyzw")
 # A function call's name.
 _CALL = re.compile(_COMMENT + r"|\b([A-Za-z_]\w*)(?=\s*\()", re.S)
 
@@ -121,6 +124,13 @@ class Target:
                            f"(stages: {', '.join(self.stages)})")
         return self.file(entries[stage])
 
+    def emits(self, technique: str) -> bool:
+        """Whether this target emits `technique` (target.toml `techniques`, the list of
+        those it has a form of; absent: every technique). A scene asking for a technique the
+        target lacks gets no variant of it there (plan.make_plan notes it)."""
+        only = self.options.get("techniques")
+        return only is None or technique in only
+
     def literal(self, value, type_: str) -> str:
         """A constant folded into source, spelled in the technique dialect (pre-suffixing)."""
         if type_ == "bool":
@@ -166,9 +176,24 @@ class Target:
         out.append(source[pos:])
         return "".join(out)
 
+    def swizzle_calls(self, source: str) -> str:
+        """Swizzles as member calls (target.toml `swizzle_call = true`, for a language whose
+        vectors are classes: C++): `v.xy` -> `v.xy()`, `c.rgb` -> `c.xyz()`, `c.a` -> `c.w`
+        (one component of x, y, z, w stays a data member)."""
+        if not self.options.get("swizzle_call"):
+            return source
+
+        def one(m):
+            if m.group(1):
+                return m.group(1)
+            s = m.group(2).translate(_RGBA)
+            return f".{s}" if len(s) == 1 else f".{s}()"
+        return _SWIZZLE.sub(one, source)
+
     def finish(self, source: str) -> str:
-        """Target-wide rewrites of rendered source (constructors, float literal suffixes)."""
-        source = self.construct_calls(source)
+        """Target-wide rewrites of rendered source (constructors, swizzles, float literal
+        suffixes)."""
+        source = self.swizzle_calls(self.construct_calls(source))
         if self.float_suffix:
             source = _FLOAT_LITERAL.sub(
                 lambda m: m.group(1) or m.group(2) + self.float_suffix, source)

@@ -178,3 +178,40 @@ def rgba(rgb, a=1.0) -> np.ndarray:
     rgb = np.asarray(rgb, np.float32)
     return np.concatenate([rgb, np.full(rgb.shape[:2] + (1,), a, np.float32)], -1)
 
+
+
+# ---- targets that emit only some techniques (target.toml `techniques`) ----------------------
+def not_emitted(technique: str, target: str) -> str | None:
+    """Why `target` runs no `technique` (it has no form of it: Target.emits), or None."""
+    t = targets().get(target)
+    if t is None or t.emits(technique):
+        return None
+    return (f"target {target} has no form of {technique} (targets/{t.folder.name}/"
+            f"target.toml `techniques`)")
+
+
+def skip_unemitted(config, items) -> None:
+    """pytest_collection_modifyitems helper (the checkout's conftest.py calls it): a test
+    parametrized over a target (`target` / `backend`) and a technique (a `technique` / `tech`
+    parameter, else the techniques/<name>/ folder holding the test) is deselected where that
+    target does not emit that technique (not_emitted): there is nothing to run. So a target
+    with a form of only some techniques needs no change to the tests written for every
+    target; pytest's summary counts them ("N deselected")."""
+    from .catalog import techniques
+    names = set(techniques())
+    keep, dropped = [], []
+    for item in items:
+        params = getattr(getattr(item, "callspec", None), "params", {})
+        target = params.get("target", params.get("backend"))
+        technique = params.get("technique", params.get("tech"))
+        if isinstance(target, str) and not isinstance(technique, str):
+            parts = Path(str(item.fspath)).parts
+            technique = next((parts[i + 1] for i, p in enumerate(parts[:-1])
+                              if p == "techniques" and parts[i + 1] in names), None)
+        if isinstance(target, str) and technique and not_emitted(technique, target):
+            dropped.append(item)
+        else:
+            keep.append(item)
+    if dropped:
+        config.hook.pytest_deselected(items=dropped)
+        items[:] = keep

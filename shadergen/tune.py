@@ -86,7 +86,8 @@ def tune(technique: str, knob: str | None = None, values: list | None = None,
         why = p.problem(v)
         if why:
             raise fail(f"{technique}: {why}", code="E-type")
-    names = backends or sorted(targets())     # those whose runner cannot start: skipped
+    # every target that emits it (those whose runner cannot start: skipped)
+    names = backends or sorted(n for n, tg in targets().items() if tg.emits(technique))
     inputs = api.default_inputs(technique, size, seed)
     defaults = {n: x.default for n, x in t.params.items()}
     truth_ref = REFERENCES[technique](inputs, defaults | {knob: truth})

@@ -158,7 +158,9 @@ def test_constructor_rewrite_ignores_parentheses_in_comments():
 @pytest.mark.parametrize("target", every_target())
 def test_the_strict_check_compiles_the_exact_filtering_form_too(target):
     from shadergen.strict import check_forms, check_source
-    from shadergen.testing import strict_or_skip
+    from shadergen.testing import not_emitted, strict_or_skip
+    if not_emitted("jitter_disk_blur", target):
+        pytest.skip(not_emitted("jitter_disk_blur", target))
     e = _entry("jitter_disk_blur", target)
     t, stage = e.variant.target, e.variant.target.stage_for(e.variant.technique.stage)
     broken = e.source.replace(f"#ifdef {EXACT_FILTERING}\n",

@@ -128,9 +128,13 @@ def test_format_float_round_trips_through_float32_and_stays_a_float(x):
 @pytest.mark.parametrize("tech", TECHS)
 def test_every_technique_renders_for_every_target(tech):
     """The cheap completeness check (MaterialX's): each declared technique has an
-    implementation for every target, folded and with uniforms."""
+    implementation for every target, folded and with uniforms -- every target that emits it:
+    one without a `techniques` list in its target.toml emits every technique."""
     variants = catalog_variants(techniques()[tech])
-    assert {v.target.name for v in variants} == set(targets())
+    assert {v.target.name for v in variants} == {n for n, t in targets().items()
+                                                 if t.emits(tech)}
+    assert {n for n, t in targets().items() if "techniques" not in t.options} <= \
+        {v.target.name for v in variants}
     for v in variants:
         src = render_variant(v)
         assert v.entry in src or v.target.stage != "kernel"      # GLSL's entry is main()

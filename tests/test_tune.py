@@ -10,7 +10,7 @@ from click.testing import CliRunner
 from shadergen.cli import main
 from shadergen.runners import runnable_targets
 from shadergen.target import targets
-from shadergen.testing import every_target, runner_for
+from shadergen.testing import every_target, not_emitted, runner_for
 from shadergen.tune import tune
 
 
@@ -21,12 +21,14 @@ def _some_runnable_target() -> str:
 
 
 def test_fewer_taps_cost_accuracy_and_backends_add_only_their_arithmetic():
-    ran = runnable_targets()
+    emit = {n for n, t in targets().items() if t.emits("jitter_disk_blur")}
+    ran = [n for n in runnable_targets() if n in emit]
     if not ran:
         pytest.skip("no target's runner can start here")
     r = tune("jitter_disk_blur", values=[4, 24], truth=32, size=(48, 32), repeat=1)
-    # by default: every target whose runner starts; the others are skipped with the reason
-    assert set(r.skipped) == set(targets()) - set(ran)
+    # by default: every target (that emits it) whose runner starts; the others are skipped
+    # with the reason
+    assert set(r.skipped) == emit - set(ran)
     few, many = r.points
     assert few.algorithmic.rmse > 2 * many.algorithmic.rmse > 0
     for p in r.points:
@@ -40,6 +42,8 @@ def test_fewer_taps_cost_accuracy_and_backends_add_only_their_arithmetic():
 
 @pytest.mark.parametrize("target", every_target())
 def test_at_the_truth_setting_nothing_is_given_up(target):
+    if not_emitted("jitter_disk_blur", target):
+        pytest.skip(not_emitted("jitter_disk_blur", target))
     runner_for(target)
     r = tune("jitter_disk_blur", values=[32], truth=32, size=(32, 32), backends=[target],
              repeat=1)
