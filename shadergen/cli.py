@@ -216,8 +216,8 @@ def _cell(x: float) -> str:
 
 
 def _bits(b) -> str:
-    """How a backend's hardware filter was judged: '' (float weights, gated) or ' (8-bit)'."""
-    return "" if b.subtexel_bits is None else f" ({b.subtexel_bits}-bit)"
+    """' (8-bit)' after a hardware-filter label where the form was measured, not gated."""
+    return f" ({b.filter_label})" if b.filter_label else ""
 
 
 def _markdown_summary(report) -> str:

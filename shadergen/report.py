@@ -200,7 +200,7 @@ def _case_html(case: CaseResult, images: dict, anchor: str) -> str:
     rows = [_metrics_row(f"{b.target} vs reference", o, m)
             for b in case.backends for o, m in b.metrics.items()]
     rows += [_metrics_row(f"{b.target} hardware filter vs reference"
-                          + ("" if b.hardware_gated else f" ({b.subtexel_bits}-bit, measured)"),
+                          + ("" if b.hardware_gated else f" ({b.filter_label}, measured)"),
                           o, m)
              for b in case.backends for o, m in b.hardware.items()]
     rows += [_metrics_row(k.rsplit(":", 1)[0], k.rsplit(":", 1)[1], m)

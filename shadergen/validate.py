@@ -50,6 +50,14 @@ class BackendResult:
     def hardware_gated(self) -> bool:
         return bool(self.hardware) and self.subtexel_bits is None
 
+    @property
+    def filter_label(self) -> str:
+        """How the hardware filter was judged: '' (float weights, gated), '8-bit', or
+        'quantized' where the probe found no grid (runners.base.subtexel_bits)."""
+        if self.subtexel_bits is None:
+            return ""
+        return f"{self.subtexel_bits}-bit" if self.subtexel_bits else "quantized"
+
     def to_json(self, timings: bool = True) -> dict:
         d = {"target": self.target, "status": self.status, "reason": self.reason,
              "device": self.device, "file": self.file,

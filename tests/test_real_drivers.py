@@ -39,6 +39,8 @@ def test_subtexel_bits_tells_float_weights_from_quantized_ones():
     assert subtexel_bits(f, f.astype(np.float32).astype(np.float64)) is None
     assert subtexel_bits(f, np.round(f * 256) / 256) == 8
     assert subtexel_bits(f, np.floor(f * 16) / 16) == 4
+    # off the fractions but on no grid up to 16 bits: quantized, precision unknown (not gated)
+    assert subtexel_bits(f, np.clip(f + 0.01 * np.sin(f * 7.3), 0, 1)) == 0
 
 
 @pytest.mark.parametrize("target", every_target())

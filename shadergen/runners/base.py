@@ -56,14 +56,16 @@ def probe_fractions() -> np.ndarray:
 def subtexel_bits(fractions: np.ndarray, weights: np.ndarray) -> int | None:
     """The sub-texel precision of a linear filter from its weights at known fractions: None
     where it filters with float weights (|w - f| within float32 rounding), else the fewest
-    bits b such that every weight is a multiple of 2^-b (Vulkan's subTexelPrecisionBits)."""
+    bits b such that every weight is a multiple of 2^-b (Vulkan's subTexelPrecisionBits), or
+    0 where the weights are off the fractions but on no such grid (precision unknown: like a
+    quantizing filter, its hardware form is measured, not gated)."""
     if np.max(np.abs(weights - fractions)) < 1e-6:
         return None
     for b in range(1, 17):
         scaled = weights * 2.0 ** b
         if np.max(np.abs(scaled - np.round(scaled))) < 1e-3:
             return b
-    return None
+    return 0
 
 
 def parse_device(spec: str | None) -> tuple[str | None, int | None]:
