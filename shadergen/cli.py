@@ -15,7 +15,8 @@ from .atomic import write_text
 from .catalog import techniques
 from .dsl import check_file
 from .errors import ExitCode, ShadergenError, fail
-from .pack import build_pack, load_pack, write_depfile, write_pack
+from .pack import (build_pack, check_depfile_path, escape_make, load_pack, write_depfile,
+                   write_pack)
 from .plan import make_plan
 from .render import template_files
 from .runners import BackendUnavailable
@@ -202,10 +203,14 @@ def build(file, scene, out_dir, only, depfile, show_plan, allow_outside_imports)
         click.echo(f"note: {note}", err=True)
     if show_plan:
         click.echo(json.dumps(plan.to_json(), indent=2))
+    deps = sorted(set(prog.sources) | {file} |
+                  {str(p) for v in plan.variants for p in template_files(v)})
+    if depfile:                # refused before anything is written
+        check_depfile_path(Path(depfile), deps)
+        for d in deps + [str(Path(out_dir) / sc.name / "manifest.json")]:
+            escape_make(d)
     dest = write_pack(build_pack(plan), Path(out_dir) / sc.name)
     if depfile:
-        deps = sorted(set(prog.sources) | {file} |
-                      {str(p) for v in plan.variants for p in template_files(v)})
         write_depfile(Path(depfile), str(dest / "manifest.json"), deps)
     click.echo(f"wrote {dest}/ ({len(plan.variants)} variant(s): "
                f"{', '.join(plan.techniques)} x {', '.join(plan.targets)})")

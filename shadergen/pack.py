@@ -82,15 +82,31 @@ def write_pack(pack: Pack, dest: Path) -> Path:
     return replace_folder(dest, fill)
 
 
-def _escape_make(path: str) -> str:
-    """Escape a path for a Makefile rule (spaces, '#', '$'), as glslc/ninja expect."""
-    return path.replace("\\", "\\\\").replace(" ", "\\ ").replace("#", "\\#").replace("$", "$$")
+def escape_make(path: str) -> str:
+    """Escape a path for a Makefile rule (spaces, '#', '$', ':'), as make and ninja read
+    them; a control character (a newline would start a rule of its own) is refused."""
+    if any(ord(c) < 32 or ord(c) == 127 for c in path):
+        raise fail(f"depfile: the path {path!r} holds a control character, which no depfile "
+                   f"can spell", hint="rename the file", code="E-depfile")
+    return (path.replace("\\", "\\\\").replace(" ", "\\ ").replace("#", "\\#")
+            .replace("$", "$$").replace(":", "\\:"))
+
+
+def check_depfile_path(depfile: Path, deps: list[str]) -> None:
+    """Refuse a depfile that would overwrite one of the files it lists (through a symlink
+    too): `--depfile scene.sg` must not destroy the scene."""
+    target = depfile.resolve()
+    for d in deps:
+        if Path(d).resolve() == target:
+            raise fail(f"--depfile {depfile} is {d}, an input of the build",
+                       hint="write the depfile beside the pack, e.g. out/<scene>.d",
+                       code="E-depfile")
 
 
 def write_depfile(depfile: Path, target: str, deps: list[str]) -> None:
     """Make-style depfile: one rule, sorted and escaped dependencies; written atomically."""
-    line = _escape_make(target) + ":" + "".join(
-        " \\\n  " + _escape_make(d) for d in sorted(set(deps)))
+    line = escape_make(target) + ":" + "".join(
+        " \\\n  " + escape_make(d) for d in sorted(set(deps)))
     write_text(depfile, line + "\n")
 
 

@@ -71,8 +71,10 @@ def _file_and_references(name: str) -> tuple[Path, tuple[str, ...]]:
 
 
 def template_files(v: Variant) -> list[Path]:
-    """Every template file v's source is rendered from, includes and imports followed (for
-    depfiles: a change to any of them changes the output)."""
+    """Every file v's source is generated from (for depfiles: a change to any of them
+    changes the output): the templates, includes and imports followed, and the declarations
+    whose values are folded in, technique.toml and the target.toml of the target and of
+    every target it inherits."""
     todo = [_rel(p) for p in (v.technique.template_path, v.technique.functions_path,
                               v.target.prelude_path, v.target.entry_path_for(v.stage))
             if p.is_file()]
@@ -82,7 +84,9 @@ def template_files(v: Variant) -> list[Path]:
         if name not in seen:
             seen[name], refs = _file_and_references(name)
             todo += refs
-    return sorted(seen.values())
+    declarations = [v.technique.folder / "technique.toml"] + \
+        [f / "target.toml" for f in v.target.lineage]
+    return sorted(set(seen.values()) | {p for p in declarations if p.is_file()})
 
 
 def extra_bodies(v: Variant) -> list[dict]:

@@ -385,3 +385,38 @@ def test_a_bug_is_exit_70_with_a_traceback(monkeypatch, bug):
     monkeypatch.setattr(cli_mod, "make_plan", broken)
     r = CliRunner().invoke(main, ["build", SKIN, "--out", "/tmp/unused-sg"])
     assert r.exit_code == 70 and "internal error" in r.output
+
+
+def test_depfile_lists_the_declarations_folded_into_the_sources(tmp_path):
+    # technique.toml defaults and target.toml spellings are folded in: edit one, rebuild
+    dep = tmp_path / "skin.d"
+    assert cli("build", SKIN, "--out", tmp_path / "out", "--depfile", dep).exit_code == 0
+    deps = {Path(d.strip(" \\")).as_posix() for d in dep.read_text().splitlines()[1:]}
+    for suffix in ("skin_oily_blinn_phong/technique.toml", "glsl/target.toml",
+                   "glsl_es/target.toml", "opencl/target.toml"):
+        assert any(d.endswith(suffix) for d in deps), suffix
+
+
+def test_depfile_refuses_what_it_cannot_spell_or_would_overwrite(tmp_path):
+    colon = tmp_path / "a:b"
+    colon.mkdir()
+    scene = colon / "skin.sg"
+    scene.write_text(Path(SKIN).read_text())
+    dep = tmp_path / "ok.d"
+    assert cli("build", scene, "--out", tmp_path / "out", "--depfile", dep).exit_code == 0
+    assert "a\\:b/skin.sg" in dep.read_text()
+    # a newline would start a make rule of its own: refused, nothing written
+    nl = tmp_path / "x\ny"
+    nl.mkdir()
+    (nl / "skin.sg").write_text(Path(SKIN).read_text())
+    r = cli("build", nl / "skin.sg", "--out", tmp_path / "out2", "--depfile", tmp_path / "n.d")
+    assert r.exit_code == 2 and "control character" in r.output
+    assert not (tmp_path / "n.d").exists() and not (tmp_path / "out2").exists()
+    # the depfile naming the scene (directly or through a link) would destroy it: refused
+    before = scene.read_text()
+    link = tmp_path / "link.sg"
+    link.symlink_to(scene)
+    for target in (scene, link):
+        r = cli("build", scene, "--out", tmp_path / "out3", "--depfile", target)
+        assert r.exit_code == 2 and "an input of the build" in r.output, r.output
+    assert scene.read_text() == before
