@@ -340,8 +340,9 @@ class _Progress:
 @main.command()
 @click.argument("source", type=click.Path())
 @click.option("--scene", help="Scene to validate (default: the first).")
-@click.option("--backend", "backends", multiple=True,
-              help="Only these targets (repeatable; default: all the scene emits).")
+@click.option("--target", "--backend", "backends", multiple=True,
+              help="Only these targets (repeatable; default: all the scene emits). "
+                   "--backend is the old spelling.")
 @click.option("--size", help="Image size WIDTHxHEIGHT (default: the scene's resolution).")
 @click.option("--seed", default=0, show_default=True, type=click.IntRange(min=0),
               help="Seed of the procedural inputs.")
@@ -393,7 +394,7 @@ def validate(source, scene, backends, size, seed, as_json, report_dir, device_sp
     have = sorted({e.variant.target.name for e in pack.entries})
     for b in backends:
         if b not in have:
-            raise fail(f"--backend {b}: scene {pack.scene} has no {b} variants",
+            raise fail(f"--target {b}: scene {pack.scene} has no {b} variants",
                        hint="it has: " + ", ".join(have))
     devices = _devices(device_specs, targets())
     only = list(backends) or None
@@ -481,8 +482,9 @@ def list_(as_json, markdown):
 @click.option("--values", help="Comma-separated values (default: the declared ones).")
 @click.option("--truth", type=float, help="The setting the others are measured against.")
 @click.option("--size", default="256x256", show_default=True, help="Image size WIDTHxHEIGHT.")
-@click.option("--backend", "backends", multiple=True,
-              help="Targets to time (default: every target whose runner can start).")
+@click.option("--target", "--backend", "backends", multiple=True,
+              help="Targets to time (default: every target whose runner can start). "
+                   "--backend is the old spelling.")
 @click.option("--repeat", default=5, show_default=True, type=click.IntRange(1, 1000),
               help="Timed runs per value (the fastest counts).")
 @click.option("--json", "as_json", is_flag=True, help="Print the result as JSON.")

@@ -154,3 +154,16 @@ def test_worker_processes_give_the_serial_figures():
     parallel = validate_pack(pack, (48, 32), jobs=2, keep_images=False)
     assert parallel.to_json(timings=False) == serial.to_json(timings=False)
     assert all(not b.outputs for c in parallel.cases for b in c.backends)
+
+
+def test_target_is_the_one_spelling_backend_the_old_one():
+    # build, validate and tune all say --target; --backend still works for old scripts
+    new = cli("validate", SKIN, "--target", "opencl", "--json")
+    old = cli("validate", SKIN, "--backend", "opencl", "--json")
+    assert new.exit_code == old.exit_code
+    if new.exit_code == 0:
+        a, b = json.loads(new.output), json.loads(old.output)
+        assert [bk["target"] for c in a["cases"] for bk in c["backends"]] == ["opencl"]
+        assert [bk["target"] for c in b["cases"] for bk in c["backends"]] == ["opencl"]
+    r = cli("validate", SKIN, "--target", "metal")
+    assert r.exit_code == 2 and "--target metal" in r.output
