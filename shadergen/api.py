@@ -6,6 +6,8 @@
     ref = api.run_reference("skin_oily_blinn_phong", inputs, {"f0": 0.04})
     m = api.compare(out["specular"], ref["specular"], 1e-5)      # Metrics: .ok, .max_abs, ...
     case = api.validate_technique("skin_oily_blinn_phong")      # every backend, like the CLI
+    pack = api.build("examples/skin.sg", out_dir="out")         # out/skin, like `shadergen build`
+    info = api.inspect(pack)                                    # like `shadergen inspect --json`
 
 Inputs are name -> (H, W, C) arrays, C in 1..4 (missing channels are filled with 0, alpha with
 1); both the backends and the reference get them as float32 quantized to the format the
@@ -13,21 +15,22 @@ technique declares (8-bit, half), exactly as validation does.
 """
 from __future__ import annotations
 
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 from .catalog import Technique, techniques
 from .dsl import check_file
-from .errors import fail
+from .errors import ShadergenError, fail  # noqa: F401  (re-exported)
 from .inputs import input_size, make_inputs, quantize
 from .ir import ParamValue
 from .metrics import Metrics, compare  # noqa: F401  (re-exported for users' tests)
 from .pack import Pack, PackEntry, build_pack
-from .plan import Variant, make_plan
+from .plan import Plan, Variant, make_plan
 from .reference import REFERENCES
 from .render import render_variant
-from .runners import BackendUnavailable, can_start
+from .runners import BackendUnavailable, CompileError, can_start  # noqa: F401
 from .target import targets
 from .validate import CaseResult, Report, run_entry, validate_case, validate_pack
 
@@ -168,6 +171,72 @@ def validate_file(path: str | Path, scene: str | None = None, backends: list[str
                          devices=devices)
 
 
+@dataclass
+class Built:
+    """What a build produced: the pack folder, the plan it came from, the checked program
+    (its warnings), and the files the pack depends on (the depfile's list)."""
+    folder: Path
+    plan: Plan
+    program: object
+    deps: list[str]
+
+
+def build_scene(source: str | Path, out_dir: str | Path = "out", *, output=None,
+                scene: str | None = None, targets=None, materials=(), techniques_=(),
+                depfile: str | Path | None = None, allow_outside_imports: bool = False,
+                on_plan=None) -> Built:
+    """`shadergen build` (the CLI calls this): check, plan, select, write the pack atomically
+    into `output` (else `out_dir`/<scene>/), then the depfile. Every refusal (an unknown
+    target or selection, a depfile that names an input or cannot spell a path, a folder that
+    is not a pack) comes before anything is written. `on_plan(plan, program)` runs before
+    writing."""
+    from .pack import check_depfile_path, escape_make, write_depfile, write_pack
+    from .plan import select
+    from .render import template_files
+    from .target import targets as known_targets
+    if isinstance(targets, str):
+        targets = [targets]
+    for t in targets or ():
+        if t not in known_targets():
+            raise fail(f"--target {t}: unknown target",
+                       hint="targets: " + ", ".join(known_targets()))
+    source = str(source)
+    prog = check_file(source, allow_outside_imports=allow_outside_imports)
+    sc = prog.scene(scene)
+    plan = make_plan(sc, list(targets) if targets else None)
+    plan.variants = select(plan.variants, materials, techniques_)
+    if on_plan:
+        on_plan(plan, prog)
+    dest = Path(output) if output else Path(out_dir) / sc.name
+    deps = sorted(set(prog.sources) | {source} |
+                  {str(p) for v in plan.variants for p in template_files(v)})
+    if depfile is not None:
+        check_depfile_path(Path(depfile), deps)
+        for d in deps + [str(dest / "manifest.json")]:
+            escape_make(d)
+    dest = write_pack(build_pack(plan), dest)
+    if depfile is not None:
+        write_depfile(Path(depfile), str(dest / "manifest.json"), deps)
+    return Built(dest, plan, prog, deps)
+
+
+def build(source: str | Path, out_dir: str | Path = "out", scene: str | None = None,
+          targets: list[str] | None = None, depfile: str | Path | None = None, *,
+          output: str | Path | None = None, materials=(), techniques=()) -> Path:
+    """Build a .sg file's scene as `shadergen build` does (the same checks and options:
+    `output` is the pack folder itself, else `out_dir`/<scene>/; `targets`, `materials`,
+    `techniques` select; a depfile when asked for); returns the pack folder."""
+    return build_scene(source, out_dir, output=output, scene=scene, targets=targets,
+                       materials=materials, techniques_=techniques, depfile=depfile).folder
+
+
+def inspect(pack: str | Path) -> dict:
+    """What a built pack holds, as `shadergen inspect PACK --json` prints it (programs,
+    bindings, sizes, sha256 of the files, the pass graph; keys: docs/validation.md)."""
+    from .inspect_pack import inspect_pack
+    return inspect_pack(pack)
+
+
 def validate_pack_dir(folder: str | Path, backends: list[str] | None = None,
                       size: tuple[int, int] | None = None, seed: int = 0,
                       devices: dict[str, str] | None = None) -> Report:
@@ -182,6 +251,7 @@ def write_report(report: Report, folder: str | Path) -> Path:
     return write(report, folder)
 
 
-__all__ = ["CaseResult", "Metrics", "Pack", "Report", "compare", "default_inputs",
-           "prepare_inputs", "run_reference", "run_technique", "validate_file",
-           "validate_pack_dir", "validate_technique", "write_report"]
+__all__ = ["BackendUnavailable", "CaseResult", "CompileError", "Metrics", "Pack", "Report",
+           "ShadergenError", "build", "compare", "default_inputs", "inspect", "prepare_inputs",
+           "run_reference", "run_technique", "validate_file", "validate_pack_dir",
+           "validate_technique", "write_report"]

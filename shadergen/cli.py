@@ -15,10 +15,9 @@ from .atomic import write_text
 from .catalog import techniques
 from .dsl import check_file
 from .errors import ExitCode, ShadergenError, fail
-from .pack import (build_pack, check_depfile_path, escape_make, load_pack, write_depfile,
-                   write_pack)
-from .plan import make_plan
-from .render import template_files
+from .api import build_scene
+from .pack import build_pack, load_pack
+from .plan import make_plan, select
 from .runners import BackendUnavailable
 from .runners.base import parse_device
 from .target import targets
@@ -181,39 +180,43 @@ def fmt(files, check_only, to_stdout):
 @click.option("--scene", help="Scene to build (default: the first in FILE).")
 @click.option("--out", "out_dir", default="out", show_default=True,
               type=click.Path(file_okay=False), help="Pack goes to OUT/<scene>/.")
+@click.option("-o", "--output", "output", type=click.Path(file_okay=False),
+              help="The pack folder itself (instead of OUT/<scene>/); an existing folder is "
+                   "replaced only if it is a shadergen pack.")
 @click.option("--target", "only", multiple=True, help="Only these targets (repeatable).")
+@click.option("--material", "materials", multiple=True,
+              help="Only these materials (repeatable; with the scene passes they read).")
+@click.option("--technique", "techniques_", multiple=True,
+              help="Only the uses of these techniques (repeatable).")
 @click.option("--depfile", type=click.Path(dir_okay=False),
               help="Write a Make-style depfile (escaped, sorted) on success.")
 @click.option("--plan", "show_plan", is_flag=True, help="Print the plan as JSON.")
+@click.option("-q", "--quiet", is_flag=True, help="Print nothing but errors and warnings.")
 @click.option("--allow-outside-imports", is_flag=True,
               help="Allow `import` of files outside FILE's folder.")
 @_guard
-def build(file, scene, out_dir, only, depfile, show_plan, allow_outside_imports):
+def build(file, scene, out_dir, output, only, materials, techniques_, depfile, show_plan, quiet,
+          allow_outside_imports):
     """Generate the shader pack of a scene: OUT/<scene>/manifest.json + sources.
 
     \b
     Example:
       shadergen build examples/showcase.sg --out out --depfile out/showcase.d
     """
-    prog = check_file(file, allow_outside_imports=allow_outside_imports)
-    _print_warnings(prog)
-    sc = prog.scene(scene)
-    plan = make_plan(sc, _targets(only))
-    for note in plan.notes:
-        click.echo(f"note: {note}", err=True)
-    if show_plan:
-        click.echo(json.dumps(plan.to_json(), indent=2))
-    deps = sorted(set(prog.sources) | {file} |
-                  {str(p) for v in plan.variants for p in template_files(v)})
-    if depfile:                # refused before anything is written
-        check_depfile_path(Path(depfile), deps)
-        for d in deps + [str(Path(out_dir) / sc.name / "manifest.json")]:
-            escape_make(d)
-    dest = write_pack(build_pack(plan), Path(out_dir) / sc.name)
-    if depfile:
-        write_depfile(Path(depfile), str(dest / "manifest.json"), deps)
-    click.echo(f"wrote {dest}/ ({len(plan.variants)} variant(s): "
-               f"{', '.join(plan.techniques)} x {', '.join(plan.targets)})")
+    def show(plan, prog):
+        _print_warnings(prog)
+        if not quiet:
+            for note in plan.notes:
+                click.echo(f"note: {note}", err=True)
+        if show_plan:
+            click.echo(json.dumps(plan.to_json(), indent=2))
+    built = build_scene(file, out_dir, output=output, scene=scene, targets=_targets(only),
+                        materials=materials, techniques_=techniques_, depfile=depfile,
+                        allow_outside_imports=allow_outside_imports, on_plan=show)
+    if not quiet:
+        plan = built.plan
+        click.echo(f"wrote {built.folder}/ ({len(plan.variants)} variant(s): "
+                   f"{', '.join(plan.techniques)} x {', '.join(plan.targets)})")
 
 
 def _cell(x: float) -> str:
@@ -343,6 +346,10 @@ class _Progress:
 @click.option("--target", "--backend", "backends", multiple=True,
               help="Only these targets (repeatable; default: all the scene emits). "
                    "--backend is the old spelling.")
+@click.option("--material", "materials", multiple=True,
+              help="Only these materials (repeatable; with the scene passes they read).")
+@click.option("--technique", "techniques_", multiple=True,
+              help="Only the uses of these techniques (repeatable).")
 @click.option("--size", help="Image size WIDTHxHEIGHT (default: the scene's resolution).")
 @click.option("--seed", default=0, show_default=True, type=click.IntRange(min=0),
               help="Seed of the procedural inputs.")
@@ -364,8 +371,8 @@ class _Progress:
 @click.option("--markdown", is_flag=True,
               help="Print one row per technique (worst error per backend) as Markdown.")
 @_guard
-def validate(source, scene, backends, size, seed, as_json, report_dir, device_specs, progress,
-             require_backends, allow_outside_imports, markdown, jobs):
+def validate(source, scene, backends, materials, techniques_, size, seed, as_json, report_dir,
+             device_specs, progress, require_backends, allow_outside_imports, markdown, jobs):
     """Run every backend on identical inputs and diff against the float64 reference.
 
     SOURCE is a .sg file (built in memory) or a pack folder / manifest.json (validates the
@@ -391,6 +398,7 @@ def validate(source, scene, backends, size, seed, as_json, report_dir, device_sp
             for note in plan.notes:
                 click.echo(f"note: {note}", err=True)
         pack = build_pack(plan)
+    pack.entries = select(pack.entries, materials, techniques_)
     have = sorted({e.variant.target.name for e in pack.entries})
     for b in backends:
         if b not in have:
@@ -563,3 +571,27 @@ def precision(out_file, only):
         click.echo(f"OVER BOUND: {line}", err=True)
     if bad:
         sys.exit(ExitCode.CHECK_FAILED)
+
+
+@main.command("inspect")
+@click.argument("pack", type=click.Path())
+@click.option("--json", "as_json", is_flag=True,
+              help="One JSON object (keys: docs/validation.md, \"Inspecting a pack\").")
+@_guard
+def inspect_cmd(pack, as_json):
+    """Print what a built pack holds: programs, bindings, sizes, hashes, the pass graph.
+
+    PACK is a pack folder or its manifest.json (as `shadergen validate PACK` reads it; a
+    manifest this shadergen did not write is refused, exit 2). Per program: material, slot,
+    technique, target, stage, file, its textures (format, filter), uniforms (type, value,
+    range) and outputs as the manifest states them, its size and the sha256 of the file as
+    it is on disk (16 hex digits here, all 64 in --json).
+
+    \b
+    Example:
+      shadergen inspect out/showcase
+      shadergen inspect out/glass/manifest.json --json | jq '.programs[].sha256'
+    """
+    from .inspect_pack import format_text, inspect_pack
+    info = inspect_pack(pack)
+    click.echo(json.dumps(info, indent=2, sort_keys=True) if as_json else format_text(info))

@@ -69,9 +69,26 @@ def build_pack(plan: Plan) -> Pack:
                 Path(plan.scene.file).name, plan.scene.settings.get("error_budget"))
 
 
+def is_pack(folder: Path) -> bool:
+    """Does `folder` hold a shadergen pack (a manifest.json this tool wrote)?"""
+    try:
+        m = json.loads((folder / "manifest.json").read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return False
+    return isinstance(m, dict) and str(m.get("generator", "")).startswith("shadergen ")
+
+
 def write_pack(pack: Pack, dest: Path) -> Path:
     """Write the pack into dest (a folder) so that dest is always either the old or the new
-    pack (atomic.replace_folder)."""
+    pack (atomic.replace_folder). What dest holds is replaced only if it is empty or a
+    shadergen pack: a build never deletes a user's folder (E-not-a-pack, exit 2)."""
+    dest = Path(dest)
+    real = dest.resolve() if dest.is_symlink() else dest
+    if real.exists() and not (real.is_dir() and (not any(real.iterdir()) or is_pack(real))):
+        raise fail(f"{dest} exists and is not a shadergen pack: refusing to replace it",
+                   hint="choose an empty or new folder, or delete it yourself",
+                   code="E-not-a-pack")
+
     def fill(tmp: Path) -> None:
         for e in pack.entries:
             f = tmp / e.variant.file

@@ -11,7 +11,7 @@ from dataclasses import dataclass, field
 
 from . import ir
 from .catalog import Technique, techniques
-from .errors import Span
+from .errors import Span, fail
 from .target import Target, targets
 
 
@@ -100,6 +100,37 @@ def _scene_passes(scene: ir.Scene) -> list[tuple[str, object]]:
             needed[name] = span
             todo += [(r, span) for r in cat[name].requires]
     return list(needed.items())
+
+
+def select(variants: list, materials=(), techniques_=()) -> list:
+    """The variants (or pack entries, which carry one) of these materials and techniques
+    (empty: all), with the scene passes they read (a `requires`, transitively); unknown
+    names are an error naming what there is."""
+    def var(x):
+        return getattr(x, "variant", x)
+    have_m = sorted({var(x).material for x in variants} - {SCENE_PASS})
+    have_t = sorted({var(x).technique.name for x in variants})
+    for flag, asked, have in (("--material", materials, have_m), ("--technique", techniques_,
+                                                                  have_t)):
+        unknown = sorted(set(asked) - set(have))
+        if unknown:
+            raise fail(f"{flag} {', '.join(unknown)}: not in this scene",
+                       hint="it has: " + ", ".join(have), code="E-select")
+    def chosen(v) -> bool:
+        if v.material == SCENE_PASS:     # a scene pass is chosen by its technique alone
+            return bool(techniques_) and not materials and v.technique.name in techniques_
+        return ((not materials or v.material in materials)
+                and (not techniques_ or v.technique.name in techniques_))
+    kept = [x for x in variants if chosen(var(x))]
+    cat, needed = techniques(), set()
+    todo = [r for x in kept for r in var(x).technique.requires]
+    while todo:
+        name = todo.pop()
+        if name not in needed:
+            needed.add(name)
+            todo += list(cat[name].requires)
+    return [x for x in variants if x in kept or
+            (var(x).material == SCENE_PASS and var(x).technique.name in needed)]
 
 
 def make_plan(scene: ir.Scene, only_targets: list[str] | None = None) -> Plan:

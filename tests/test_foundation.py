@@ -378,11 +378,11 @@ def test_markdown_marks_a_failing_backend_and_prints_only_the_table(tmp_path):
                                  OSError("libEGL.so: cannot open shared object")])
 def test_a_bug_is_exit_70_with_a_traceback(monkeypatch, bug):
     """Anything but a user's mistake, an OSError naming no file (a library) included."""
-    import shadergen.cli as cli_mod
+    import shadergen.api as api_mod      # `build` plans through the API (api.build_scene)
 
     def broken(*a, **k):
         raise bug
-    monkeypatch.setattr(cli_mod, "make_plan", broken)
+    monkeypatch.setattr(api_mod, "make_plan", broken)
     r = CliRunner().invoke(main, ["build", SKIN, "--out", "/tmp/unused-sg"])
     assert r.exit_code == 70 and "internal error" in r.output
 
@@ -420,3 +420,39 @@ def test_depfile_refuses_what_it_cannot_spell_or_would_overwrite(tmp_path):
         r = cli("build", scene, "--out", tmp_path / "out3", "--depfile", target)
         assert r.exit_code == 2 and "an input of the build" in r.output, r.output
     assert scene.read_text() == before
+
+
+def test_output_is_the_pack_folder_and_never_replaces_a_users_folder(tmp_path):
+    pack = tmp_path / "packs" / "mine"
+    r = cli("build", SKIN, "-o", pack, "--quiet")
+    assert r.exit_code == 0 and r.output == "" and (pack / "manifest.json").is_file()
+    assert cli("build", SKIN, "--output", pack).exit_code == 0      # a pack: replaced
+    user = tmp_path / "notes"
+    user.mkdir()
+    (user / "todo.txt").write_text("keep me")
+    for args in (("-o", user), ("--out", tmp_path, "--scene", "skin")):
+        if args[0] == "--out":
+            (tmp_path / "skin").mkdir()
+            (tmp_path / "skin" / "mine.txt").write_text("keep me")
+        r = cli("build", SKIN, *args)
+        assert r.exit_code == 2 and "not a shadergen pack" in r.output, r.output
+    assert (user / "todo.txt").read_text() == "keep me"
+    assert (tmp_path / "skin" / "mine.txt").read_text() == "keep me"
+
+
+def test_material_and_technique_select_what_build_and_validate_work_on(tmp_path):
+    glass = EXAMPLES / "glass.sg"
+    r = cli("build", glass, "-o", tmp_path / "p", "--material", "window", "--plan", "-q")
+    assert r.exit_code == 0, r.output
+    plan = json.loads(r.output)
+    mats = {v["material"] for v in plan["variants"]}
+    assert mats == {"window", "scene"}          # with the pyramid pass it reads
+    r = cli("build", glass, "-o", tmp_path / "q", "--technique", "pyramid_downsample", "--plan")
+    assert {v["technique"] for v in json.loads(r.output.split("\nwrote")[0])["variants"]} \
+        == {"pyramid_downsample"}
+    r = cli("build", glass, "-o", tmp_path / "r", "--material", "windoww")
+    assert r.exit_code == 2 and "--material windoww" in r.output and "window" in r.output
+    r = cli("validate", tmp_path / "p", "--material", "window", "--json")
+    if r.exit_code == 0:
+        cases = json.loads(r.output)["cases"]
+        assert {c["material"] for c in cases} <= {"window", "scene"}
