@@ -184,12 +184,16 @@ class Built:
 def build_scene(source: str | Path, out_dir: str | Path = "out", *, output=None,
                 scene: str | None = None, targets=None, materials=(), techniques_=(),
                 depfile: str | Path | None = None, allow_outside_imports: bool = False,
-                on_plan=None) -> Built:
+                on_plan=None, defines=(), include=()) -> Built:
     """`shadergen build` (the CLI calls this): check, plan, select, write the pack atomically
     into `output` (else `out_dir`/<scene>/), then the depfile. Every refusal (an unknown
     target or selection, a depfile that names an input or cannot spell a path, a folder that
     is not a pack) comes before anything is written. `on_plan(plan, program)` runs before
-    writing."""
+    writing. `defines`: "KEY=VALUE" strings, as `-D` (shadergen.overrides). `include`:
+    folders of user techniques, as `-I` (resources.add_technique_roots; trusted code)."""
+    from .resources import add_technique_roots
+    add_technique_roots(include)
+    from .overrides import apply_defines
     from .pack import check_depfile_path, escape_make, write_depfile, write_pack
     from .plan import select
     from .render import template_files
@@ -202,7 +206,7 @@ def build_scene(source: str | Path, out_dir: str | Path = "out", *, output=None,
                        hint="targets: " + ", ".join(known_targets()))
     source = str(source)
     prog = check_file(source, allow_outside_imports=allow_outside_imports)
-    sc = prog.scene(scene)
+    sc = apply_defines(prog.scene(scene), defines)
     plan = make_plan(sc, list(targets) if targets else None)
     plan.variants = select(plan.variants, materials, techniques_)
     if on_plan:
@@ -222,12 +226,15 @@ def build_scene(source: str | Path, out_dir: str | Path = "out", *, output=None,
 
 def build(source: str | Path, out_dir: str | Path = "out", scene: str | None = None,
           targets: list[str] | None = None, depfile: str | Path | None = None, *,
-          output: str | Path | None = None, materials=(), techniques=()) -> Path:
+          output: str | Path | None = None, materials=(), techniques=(), defines=(),
+          include=()) -> Path:
     """Build a .sg file's scene as `shadergen build` does (the same checks and options:
     `output` is the pack folder itself, else `out_dir`/<scene>/; `targets`, `materials`,
-    `techniques` select; a depfile when asked for); returns the pack folder."""
+    `techniques` select; `defines` override parameters as `-D`; a depfile when asked for);
+    returns the pack folder."""
     return build_scene(source, out_dir, output=output, scene=scene, targets=targets,
-                       materials=materials, techniques_=techniques, depfile=depfile).folder
+                       materials=materials, techniques_=techniques, depfile=depfile,
+                       defines=defines, include=include).folder
 
 
 def inspect(pack: str | Path) -> dict:

@@ -16,7 +16,8 @@ try:
 except ModuleNotFoundError:  # Python 3.10
     import tomli as tomllib
 
-from .resources import subfolders, techniques_root
+from .errors import fail
+from .resources import subfolders, technique_roots, techniques_root
 
 # Parameter types and how many float components each carries.
 PARAM_COMPONENTS = {"float": 1, "int": 1, "bool": 1, "vec2": 2, "vec3": 3, "vec4": 4, "color": 3}
@@ -158,6 +159,15 @@ class Technique:
         }
 
 
+def _load_user(folder: Path) -> Technique:
+    """A -I technique: a malformed technique.toml is the user's error (exit 2), not a bug."""
+    try:
+        return _load(folder)
+    except (KeyError, TypeError, ValueError) as e:
+        raise fail(f"{folder / 'technique.toml'}: not a valid technique declaration "
+                   f"({type(e).__name__}: {e})", code="E-include")
+
+
 def _load(folder: Path) -> Technique:
     data = tomllib.loads((folder / "technique.toml").read_text(encoding="utf-8"))
     # a parameter without a default is required: the DSL reports E-missing-arg
@@ -183,11 +193,20 @@ def _load(folder: Path) -> Technique:
 def techniques() -> dict[str, Technique]:
     """Every declared technique, by name, in sorted order."""
     found = {}
-    for folder in subfolders(techniques_root()):
-        if (folder / "technique.toml").is_file():
-            t = _load(folder)
-            if t.name != folder.name:
-                raise RuntimeError(f"{folder}/technique.toml declares name {t.name!r}; "
-                                   f"it must match its folder")
-            found[t.name] = t
+    for root in technique_roots():
+        builtin = root == techniques_root()
+        for folder in subfolders(root):
+            if (folder / "technique.toml").is_file():
+                t = _load(folder) if builtin else _load_user(folder)
+                if t.name != folder.name:
+                    why = (f"{folder}/technique.toml declares name {t.name!r}; "
+                           f"it must match its folder")
+                    if builtin:
+                        raise RuntimeError(why)
+                    raise fail(why, code="E-include")
+                if t.name in found:     # a user technique never silently replaces another
+                    raise fail(f"technique {t.name!r} is declared twice: in {found[t.name].folder}"
+                               f" and in {folder}", hint="rename the -I technique (its folder "
+                               "and technique.toml name)", code="E-include")
+                found[t.name] = t
     return found

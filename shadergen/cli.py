@@ -82,6 +82,22 @@ def _size(value: str | None):
     return (w, h)
 
 
+def _include(ctx, param, dirs) -> None:
+    """-I DIR: add folders of user techniques before anything else reads the catalogue."""
+    if dirs:
+        from .resources import add_technique_roots
+        try:
+            add_technique_roots(dirs)
+        except ShadergenError as e:
+            _report_error(e, False)
+
+
+_include_option = click.option(
+    "-I", "--include", "include", multiple=True, metavar="DIR", callback=_include,
+    is_eager=True, expose_value=False, type=click.Path(file_okay=False),
+    help="Add a folder of user techniques (repeatable; trusted code, see docs/templates.md).")
+
+
 @click.group(context_settings={"help_option_names": ["-h", "--help"]})
 @click.version_option(__version__, prog_name="shadergen")
 def main():
@@ -94,6 +110,7 @@ def main():
 
 
 @main.command()
+@_include_option
 @click.argument("file", type=click.Path(dir_okay=False))
 @click.option("--json", "as_json", is_flag=True, help="Diagnostics as JSON (for editors/CI).")
 @click.option("--emit-ir", is_flag=True, help="Print the resolved IR as JSON.")
@@ -176,6 +193,7 @@ def fmt(files, check_only, to_stdout):
 
 
 @main.command()
+@_include_option
 @click.argument("file", type=click.Path(dir_okay=False))
 @click.option("--scene", help="Scene to build (default: the first in FILE).")
 @click.option("--out", "out_dir", default="out", show_default=True,
@@ -190,13 +208,15 @@ def fmt(files, check_only, to_stdout):
               help="Only the uses of these techniques (repeatable).")
 @click.option("--depfile", type=click.Path(dir_okay=False),
               help="Write a Make-style depfile (escaped, sorted) on success.")
+@click.option("-D", "defines", multiple=True, metavar="[MATERIAL.SLOT.]PARAM=VALUE",
+              help="Override a parameter, checked like the DSL (repeatable).")
 @click.option("--plan", "show_plan", is_flag=True, help="Print the plan as JSON.")
 @click.option("-q", "--quiet", is_flag=True, help="Print nothing but errors and warnings.")
 @click.option("--allow-outside-imports", is_flag=True,
               help="Allow `import` of files outside FILE's folder.")
 @_guard
-def build(file, scene, out_dir, output, only, materials, techniques_, depfile, show_plan, quiet,
-          allow_outside_imports):
+def build(file, scene, out_dir, output, only, materials, techniques_, depfile, defines,
+          show_plan, quiet, allow_outside_imports):
     """Generate the shader pack of a scene: OUT/<scene>/manifest.json + sources.
 
     \b
@@ -212,7 +232,8 @@ def build(file, scene, out_dir, output, only, materials, techniques_, depfile, s
             click.echo(json.dumps(plan.to_json(), indent=2))
     built = build_scene(file, out_dir, output=output, scene=scene, targets=_targets(only),
                         materials=materials, techniques_=techniques_, depfile=depfile,
-                        allow_outside_imports=allow_outside_imports, on_plan=show)
+                        allow_outside_imports=allow_outside_imports, on_plan=show,
+                        defines=defines)
     if not quiet:
         plan = built.plan
         click.echo(f"wrote {built.folder}/ ({len(plan.variants)} variant(s): "
@@ -341,6 +362,7 @@ class _Progress:
 
 
 @main.command()
+@_include_option
 @click.argument("source", type=click.Path())
 @click.option("--scene", help="Scene to validate (default: the first).")
 @click.option("--target", "--backend", "backends", multiple=True,
@@ -351,6 +373,8 @@ class _Progress:
 @click.option("--technique", "techniques_", multiple=True,
               help="Only the uses of these techniques (repeatable).")
 @click.option("--size", help="Image size WIDTHxHEIGHT (default: the scene's resolution).")
+@click.option("-D", "defines", multiple=True, metavar="[MATERIAL.SLOT.]PARAM=VALUE",
+              help="Override a parameter of a .sg SOURCE, as `build -D` (repeatable).")
 @click.option("--seed", default=0, show_default=True, type=click.IntRange(min=0),
               help="Seed of the procedural inputs.")
 @click.option("--json", "as_json", is_flag=True, help="Print the report as JSON.")
@@ -371,7 +395,8 @@ class _Progress:
 @click.option("--markdown", is_flag=True,
               help="Print one row per technique (worst error per backend) as Markdown.")
 @_guard
-def validate(source, scene, backends, materials, techniques_, size, seed, as_json, report_dir,
+def validate(source, scene, backends, materials, techniques_, size, defines, seed, as_json,
+             report_dir,
              device_specs, progress, require_backends, allow_outside_imports, markdown, jobs):
     """Run every backend on identical inputs and diff against the float64 reference.
 
@@ -389,11 +414,14 @@ def validate(source, scene, backends, materials, techniques_, size, seed, as_jso
     from .validate import count_cases, default_jobs, validate_pack
     p = Path(source)
     if p.is_dir() or p.name == "manifest.json":
+        if defines:
+            raise fail("-D applies to a .sg SOURCE; a pack's sources are already generated")
         pack = load_pack(p)
     else:
         prog = check_file(source, allow_outside_imports=allow_outside_imports)
         _print_warnings(prog, as_json)
-        plan = make_plan(prog.scene(scene))
+        from .overrides import apply_defines
+        plan = make_plan(apply_defines(prog.scene(scene), defines))
         if not as_json:
             for note in plan.notes:
                 click.echo(f"note: {note}", err=True)
@@ -454,6 +482,7 @@ def catalogue_markdown() -> str:
 
 
 @main.command("list")
+@_include_option
 @click.option("--json", "as_json", is_flag=True, help="Machine-readable catalogue.")
 @click.option("--markdown", is_flag=True, help="The catalogue as a Markdown table.")
 @_guard

@@ -13,7 +13,7 @@ import jinja2.meta
 from . import __version__, ir
 from .errors import ExitCode, fail
 from .plan import Variant, uniform_name
-from .resources import targets_root, techniques_root
+from .resources import targets_root, technique_roots
 from .tables import all_tables
 from .target import Target
 
@@ -21,7 +21,8 @@ from .target import Target
 @functools.cache
 def _env() -> jinja2.Environment:
     return jinja2.Environment(
-        loader=jinja2.FileSystemLoader([str(techniques_root()), str(targets_root())]),
+        loader=jinja2.FileSystemLoader([str(r) for r in technique_roots()] +  # -I roots too
+                                       [str(targets_root())]),
         undefined=jinja2.StrictUndefined, trim_blocks=True, lstrip_blocks=True,
         keep_trailing_newline=True, autoescape=False)
 

@@ -346,7 +346,11 @@ def validate_pack(pack: Pack, size: tuple[int, int] | None = None,
                 progress(case)
         return Report(pack.scene, size, cases, seed, time.perf_counter() - t0)
     # spawn, not fork: the parent may hold GL/CL contexts, which a forked child must not use
-    with ProcessPoolExecutor(jobs, mp_context=multiprocessing.get_context("spawn")) as pool:
+    # (and the -I technique roots, which a spawned worker must add again)
+    from .resources import add_technique_roots, extra_technique_roots
+    with ProcessPoolExecutor(jobs, mp_context=multiprocessing.get_context("spawn"),
+                             initializer=add_technique_roots,
+                             initargs=(extra_technique_roots(),)) as pool:
         work = [(entries, size, seed, devices, pack.error_budget, keep_images)
                 for entries in groups]
         for case in pool.map(_case_job, work):
