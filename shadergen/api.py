@@ -197,17 +197,12 @@ def build_scene(source: str | Path, out_dir: str | Path = "out", *, output=None,
     from .pack import check_depfile_path, escape_make, write_depfile, write_pack
     from .plan import select
     from .render import template_files
-    from .target import targets as known_targets
-    if isinstance(targets, str):
-        targets = [targets]
-    for t in targets or ():
-        if t not in known_targets():
-            raise fail(f"--target {t}: unknown target",
-                       hint="targets: " + ", ".join(known_targets()))
+    from .target import checked_targets
+    targets = checked_targets(targets)
     source = str(source)
     prog = check_file(source, allow_outside_imports=allow_outside_imports)
     sc = apply_defines(prog.scene(scene), defines)
-    plan = make_plan(sc, list(targets) if targets else None)
+    plan = make_plan(sc, targets)
     plan.variants = select(plan.variants, materials, techniques_)
     if on_plan:
         on_plan(plan, prog)

@@ -20,7 +20,7 @@ from .pack import build_pack, load_pack
 from .plan import make_plan, select
 from .runners import BackendUnavailable
 from .runners.base import parse_device
-from .target import targets
+from .target import checked_targets, targets
 
 
 def _guard(fn):
@@ -60,14 +60,6 @@ def _print_warnings(prog, as_json: bool = False) -> None:
     if not as_json:
         for d in prog.warnings:
             click.echo(d.render(prog.sources), err=True)
-
-
-def _targets(only) -> list[str] | None:
-    """--target values, checked against the target folders; None when none was given."""
-    for t in only:
-        if t not in targets():
-            raise fail(f"--target {t}: unknown target", hint="targets: " + ", ".join(targets()))
-    return list(only) or None
 
 
 def _size(value: str | None):
@@ -230,7 +222,7 @@ def build(file, scene, out_dir, output, only, materials, techniques_, depfile, d
                 click.echo(f"note: {note}", err=True)
         if show_plan:
             click.echo(json.dumps(plan.to_json(), indent=2))
-    built = build_scene(file, out_dir, output=output, scene=scene, targets=_targets(only),
+    built = build_scene(file, out_dir, output=output, scene=scene, targets=only,
                         materials=materials, techniques_=techniques_, depfile=depfile,
                         allow_outside_imports=allow_outside_imports, on_plan=show,
                         defines=defines)
@@ -434,11 +426,12 @@ def validate(source, scene, backends, materials, techniques_, size, defines, see
                        hint="it has: " + ", ".join(have))
     devices = _devices(device_specs, targets())
     only = list(backends) or None
-    bar = _Progress(count_cases(pack, only), progress)
+    cases = count_cases(pack, only)
+    bar = _Progress(cases, progress)
     try:
         size_ = _size(size) or tuple(pack.resolution)
         report = validate_pack(pack, size_, only, seed, progress=bar, devices=devices,
-                               jobs=jobs or default_jobs(size_, count_cases(pack, only)),
+                               jobs=jobs or default_jobs(size_, cases),
                                keep_images=report_dir is not None)
     finally:
         bar.close()
@@ -582,7 +575,7 @@ def precision(out_file, only):
       shadergen precision --out docs/precision.md
     """
     from .parity import regenerate, violations
-    only = _targets(only)
+    only = checked_targets(only)
     doc = None
     if out_file and Path(out_file).is_file():
         doc = Path(out_file).read_text(encoding="utf-8")

@@ -82,8 +82,7 @@ def check_forms(t: Target, source: str, what: str, stage: str | None,
     (the same file with SG_EXACT_FILTERING defined: validation runs both)."""
     r = check_source(t, source, what, stage)
     if linear and r.ok:
-        from .runners.base import with_defines
-        from .validate import EXACT_FILTERING
+        from .runners.base import EXACT_FILTERING, with_defines
         exact = check_source(t, with_defines(source, [EXACT_FILTERING]), what, stage)
         if not exact.ok:
             return StrictResult(t.name, what, False, f"with {EXACT_FILTERING}:\n{exact.log}")

@@ -261,3 +261,14 @@ def targets() -> dict[str, Target]:
             folder=folders[0], inherit=declared[name][1].get("inherit"), folders=folders,
             options={k: v for k, v in data.items() if k not in known})
     return found
+
+
+def checked_targets(names) -> list[str] | None:
+    """--target values checked against the target folders (an unknown one is the user's
+    error, exit 2); None when none was given (every target of the scene)."""
+    from .errors import fail
+    names = [names] if isinstance(names, str) else list(names or ())
+    for t in names:
+        if t not in targets():
+            raise fail(f"--target {t}: unknown target", hint="targets: " + ", ".join(targets()))
+    return names or None

@@ -22,10 +22,7 @@ from .pack import Pack, PackEntry
 from .plan import Variant, uniform_name
 from .reference import REFERENCES
 from .runners import BackendUnavailable, RunRequest, get_runner
-from .runners.base import CompileError
-
-# Defined when a linearly filtered technique runs in its exact-filtering form (preludes).
-EXACT_FILTERING = "SG_EXACT_FILTERING"
+from .runners.base import EXACT_FILTERING, CompileError
 
 
 @dataclass

@@ -115,6 +115,10 @@ class Runner:
         return self._subtexel_bits
 
 
+# Defined (with_defines) when a linearly filtering technique runs in its exact-filtering
+# form: the preludes' sample_linear is then four fetches with float32 weights.
+EXACT_FILTERING = "SG_EXACT_FILTERING"
+
 _VERSION_LINE = re.compile(r"^[ \t]*#[ \t]*version[^\n]*(\n|$)", re.M)
 
 
