@@ -8,8 +8,8 @@ import importlib
 
 import pytest
 
-from shadergen.runners import (RUNNERS, BackendUnavailable, Runner, can_start, get_runner,
-                               parse_device, runnable_targets, runner_path)
+from shadergen.runners import (BackendUnavailable, Runner, can_start, get_runner,
+                               parse_device, runnable_targets, runner_path, runner_paths)
 from shadergen.target import targets
 from shadergen.testing import every_target, runner_for
 
@@ -17,13 +17,13 @@ from shadergen.testing import every_target, runner_for
 @pytest.mark.parametrize("target", every_target())
 def test_every_target_s_runner_is_discovered_from_its_folder(target):
     t = targets()[target]
-    assert t.runner in RUNNERS
-    mod, cls = RUNNERS[t.runner].split(":")
+    assert t.runner in runner_paths()
+    mod, cls = runner_paths()[t.runner].split(":")
     assert mod.startswith("shadergen.targets.") and mod.endswith(".runner")
     assert issubclass(getattr(importlib.import_module(mod), cls), Runner)
     # the class path form names the same class
-    assert runner_path(f"{mod.split('.')[2]}:{cls}") == RUNNERS[t.runner]
-    assert runner_path(f"{mod}:{cls}") == RUNNERS[t.runner]
+    assert runner_path(f"{mod.split('.')[2]}:{cls}") == runner_paths()[t.runner]
+    assert runner_path(f"{mod}:{cls}") == runner_paths()[t.runner]
 
 
 @pytest.mark.parametrize("target", every_target())
@@ -47,6 +47,6 @@ def test_device_specs_parse():
 def test_unknown_runtime_is_unavailable_not_a_crash():
     with pytest.raises(BackendUnavailable, match="no runtime"):
         get_runner("metal")
-    assert "metal" not in RUNNERS and runner_path("metal") is None
+    assert "metal" not in runner_paths() and runner_path("metal") is None
     assert not can_start("metal")
     assert runnable_targets(["metal"]) == []

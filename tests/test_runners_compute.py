@@ -12,7 +12,7 @@ from shadergen.metrics import compare_pair
 from shadergen.pack import Pack, PackEntry
 from shadergen.plan import Variant, uniform_name
 from shadergen.render import render_source, render_variant, technique_text
-from shadergen.runners import RUNNERS
+from shadergen.runners import runner_paths
 from shadergen.targets.glsl.runner import compute_local_size
 from shadergen.target import targets
 from shadergen.validate import validate_pack
@@ -21,7 +21,7 @@ SIZE = (40, 24)       # not a multiple of the 8x8 work group: the guard matters
 
 CASES = [pytest.param(t, tg, id=f"{techniques()[t].category}/{t}-{tg}")
          for t in techniques() for tg, target in targets().items()
-         if "comp" in target.stages and target.runner in RUNNERS]
+         if "comp" in target.stages and target.runner in runner_paths()]
 
 
 def _variant(technique, target) -> Variant:
@@ -55,7 +55,7 @@ def test_a_technique_declared_as_a_compute_pass_runs_as_one_where_the_target_can
     t = dataclasses.replace(techniques()["skin_oily_blinn_phong"], stage="comp")
     entries = []
     for name, target in targets().items():
-        if target.runner not in RUNNERS:
+        if target.runner not in runner_paths():
             continue
         params = {n: ParamValue(n, p.type, p.default, p.uniform) for n, p in t.params.items()}
         v = Variant("m", t.slot, t, target, params)

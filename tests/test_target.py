@@ -13,7 +13,7 @@ import pytest
 from shadergen import parity
 from shadergen.catalog import techniques, tomllib
 from shadergen.render import render_variant, technique_text
-from shadergen.runners import RUNNERS
+from shadergen.runners import runner_paths
 from shadergen.strict import catalog_variants
 from shadergen.target import format_float, targets
 from shadergen.testing import every_target
@@ -26,7 +26,7 @@ def test_every_target_folder_declares_what_the_layer_needs(target):
     t = targets()[target]
     assert t.prelude_path.is_file() and t.entry_path.is_file(), t.name
     assert t.options["precision_spec"] in parity.specs(), t.name
-    assert t.module("strict") and t.runner in RUNNERS, t.name
+    assert t.module("strict") and t.runner in runner_paths(), t.name
     assert set(t.types) >= {"float", "int", "bool", "vec2", "vec3", "vec4", "color"}
     for stage in t.stages:
         assert t.entry_path_for(stage).is_file(), (t.name, stage)

@@ -19,7 +19,7 @@ from shadergen.ir import ParamValue
 from shadergen.pack import Pack, PackEntry, write_pack
 from shadergen.plan import Variant
 from shadergen.render import render_variant
-from shadergen.runners import RUNNERS
+from shadergen.runners import runner_paths
 from shadergen.target import targets
 from shadergen.validate import validate_pack
 
@@ -32,7 +32,7 @@ _LITERAL = re.compile(
 _COMMENT_OR_DIRECTIVE = re.compile(r"//[^\n]*|/\*.*?\*/|^[ \t]*#[^\n]*", re.S | re.M)
 
 CASES = [pytest.param(t, tg, id=f"{techniques()[t].category}/{t}-{tg}")
-         for t in techniques() for tg, target in targets().items() if target.runner in RUNNERS]
+         for t in techniques() for tg, target in targets().items() if target.runner in runner_paths()]
 
 
 def _entry(technique: str, target: str, material: str = "m") -> PackEntry:

@@ -11,8 +11,8 @@ targets/<t>/runner.py, named by that target's target.toml `runner` key:
 """
 from __future__ import annotations
 
+import functools
 import importlib
-from collections.abc import Iterator, Mapping
 
 from .base import BackendUnavailable, CompileError, Runner, RunRequest, parse_device
 
@@ -42,28 +42,13 @@ def runner_path(name: str) -> str | None:
     return f"{mod.__name__}:{defined[0].__name__}"
 
 
-class _Runners(Mapping):
+@functools.cache
+def runner_paths() -> dict[str, str]:
     """Runner name -> ``module:Class``, for every runner a target declares (discovered from
-    targets/*/target.toml on first use)."""
-
-    def _found(self) -> dict[str, str]:
-        if not hasattr(self, "_paths"):
-            from ..target import targets
-            names = sorted({t.runner for t in targets().values()})
-            self._paths = {n: p for n in names if (p := runner_path(n))}
-        return self._paths
-
-    def __getitem__(self, name: str) -> str:
-        return self._found()[name]
-
-    def __iter__(self) -> Iterator[str]:
-        return iter(self._found())
-
-    def __len__(self) -> int:
-        return len(self._found())
-
-
-RUNNERS: Mapping[str, str] = _Runners()
+    targets/*/target.toml on first use: the registry needs the target folders read)."""
+    from ..target import targets
+    names = sorted({t.runner for t in targets().values()})
+    return {n: p for n in names if (p := runner_path(n))}
 
 
 def get_runner(name: str, device: str | None = None) -> Runner:
@@ -72,7 +57,7 @@ def get_runner(name: str, device: str | None = None) -> Runner:
     BackendUnavailable."""
     key = (name, device or None)
     if key not in _cache:
-        path = RUNNERS.get(name) or runner_path(name)
+        path = runner_paths().get(name) or runner_path(name)
         if path is None:
             raise BackendUnavailable(f"no runtime to execute '{name}' sources on this machine")
         mod, cls = path.split(":")
@@ -102,5 +87,5 @@ def runnable_targets(names=None) -> list[str]:
             if (names is None or n in names) and can_start(t.runner)]
 
 
-__all__ = ["BackendUnavailable", "CompileError", "RUNNERS", "Runner", "RunRequest",
-           "can_start", "get_runner", "parse_device", "runnable_targets", "runner_path"]
+__all__ = ["BackendUnavailable", "CompileError", "Runner", "RunRequest", "can_start",
+           "get_runner", "parse_device", "runnable_targets", "runner_path", "runner_paths"]
