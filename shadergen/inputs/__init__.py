@@ -86,7 +86,7 @@ _CACHE_BYTES = 1 << 30
 def _generate(kind: str, fmt: str, sw: int, sh: int, seed: int, n: int = 1) -> np.ndarray:
     """The (sh, sw, 4) input of `kind`; n > 1 for a reduced kind: generated at n times that
     size, then the mean of each n x n block."""
-    key = (kind, fmt, sw, sh, seed) if n == 1 else (kind, fmt, sw, sh, seed, n)
+    key = (kind, fmt, sw, sh, seed, n)
     if key in _CACHE:
         _CACHE.move_to_end(key)
         return _CACHE[key]
