@@ -136,8 +136,8 @@ class GLSLRunner(Runner):
             tex.repeat_x = tex.repeat_y = False          # clamp to edge, as OpenCL's sampler
             tex.use(unit)
             textures.append(tex)
-            if name in prog:
-                prog[name].value = unit
+            # no sampler uniform is set: the source's layout(binding = N) is what binds it
+            # (the manifest's interface says N), so a wrong binding shows in validation
         for name, (typ, value) in req.uniforms.items():
             if name in prog:                             # the compiler may drop unused ones
                 prog[name].value = tuple(value) if isinstance(value, (list, tuple)) else value

@@ -11,8 +11,8 @@ from shadergen.targets.glsl.runner import GLSLRunner, compute_local_size
 from shadergen.testing import assert_conventions, convention_request, runner_for
 
 FRAG = """#version 450 core
-uniform sampler2D inp;
-uniform sampler2D lin;
+layout(binding = 0) uniform sampler2D inp;
+layout(binding = 1) uniform sampler2D lin;
 uniform float u_gain;
 uniform ivec2 sg_size;
 layout(location = 0) out vec4 sg_frag_a;
@@ -29,8 +29,8 @@ void main() {
 """
 COMP = """#version 450 core
 layout(local_size_x = 8, local_size_y = 4) in;
-uniform sampler2D inp;
-uniform sampler2D lin;
+layout(binding = 0) uniform sampler2D inp;
+layout(binding = 1) uniform sampler2D lin;
 uniform float u_gain;
 uniform ivec2 sg_size;
 layout(rgba32f) writeonly uniform image2D sg_img_a;

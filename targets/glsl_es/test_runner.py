@@ -13,8 +13,8 @@ from shadergen.testing import assert_conventions, convention_request, runner_for
 FRAG_ES = """#version 310 es
 precision highp float;
 precision highp int;
-uniform highp sampler2D inp;
-uniform highp sampler2D lin;
+layout(binding = 0) uniform highp sampler2D inp;
+layout(binding = 1) uniform highp sampler2D lin;
 uniform float u_gain;
 uniform ivec2 sg_size;
 layout(location = 0) out highp vec4 sg_frag_a;

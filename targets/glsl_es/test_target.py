@@ -62,5 +62,5 @@ def test_glsl_es_matches_desktop_glsl_on_the_same_driver():
 def test_es_sources_declare_highp_where_es_has_no_default(stage):
     src = render_source(targets()["glsl_es"], "", "e", textures=["t"], outputs=["o"],
                         stage=stage)
-    assert "uniform highp sampler2D t;" in src
+    assert "layout(binding = 0) uniform highp sampler2D t;" in src
     assert ("highp vec4 sg_frag_o" in src) if stage == "frag" else ("highp image2D" in src)

@@ -61,8 +61,8 @@ def test_refraction_masking_rejects_foreground_pixels(backend):
 
 
 _BILINEAR_GLSL = """#version 450 core
-uniform sampler2D tex;
-uniform sampler2D uvs;
+layout(binding = 0) uniform sampler2D tex;
+layout(binding = 1) uniform sampler2D uvs;
 layout(location = 0) out vec4 o;
 void main() { o = texture(tex, texelFetch(uvs, ivec2(gl_FragCoord.xy), 0).xy); }
 """

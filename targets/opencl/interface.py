@@ -1,0 +1,23 @@
+"""Binding reflection of the OpenCL target: entry.j2's kernel arguments, in order, for the
+manifest (shadergen/bindings.py).
+
+The kernel takes each input as a read_only image2d_t (declared order), each uniform by
+value (sorted by name), each output as a __global float4 * buffer of width * height pixels
+(row y at y * width), then `const int2 sg_size`; the global size is (width, height), the
+local size the implementation's choice (NULL).
+"""
+from __future__ import annotations
+
+from shadergen.plan import uniform_name
+
+def complete(v, common: dict) -> dict:
+    args = [{"name": t["name"], "kind": "image2d_t", "access": "read_only", "texture": t["index"]}
+            for t in common["textures"]]
+    args += [{"name": uniform_name(p.name), "kind": "value", "type": v.target.types[p.type]}
+             for p in v.uniforms]
+    args += [{"name": f"sg_buf_{o['name']}", "kind": "buffer", "type": "float4",
+              "output": o["index"]} for o in common["outputs"]]
+    args.append({"name": "sg_size", "kind": "value", "type": "int2"})
+    for i, a in enumerate(args):
+        a["index"] = i
+    return {**common, "kernel_args": args, "global_size": "sg_size", "local_size": None}
