@@ -71,6 +71,12 @@ class Input:
     filter: str = "nearest"      # nearest | linear
     scale: float = 1.0           # its size relative to the output (2 = twice as wide and high)
     doc: str = ""
+    # a repeated pass's later instances read this kind instead ({prev}: the instance before)
+    repeat_kind: str = ""
+
+    def kind_for(self, n: int) -> str:
+        """The kind instance `n` (1-based) of its technique reads (shadergen/frame.py)."""
+        return self.repeat_kind.format(prev=n - 1) if n > 1 and self.repeat_kind else self.kind
 
     def to_json(self) -> dict:
         """What an engine binding it needs (shadergen list --json, the pack manifest)."""
@@ -83,9 +89,17 @@ class Output:
     name: str
     channels: int = 4
     doc: str = ""
+    # how the frame stores it (an input of the same format reads it unchanged)
+    format: str = "float32"
+    # the input kind it is, in a frame: an input of that kind of the same material (or of any
+    # material, for a scene pass) reads it instead of an external resource ({n}: the instance)
+    provides: str = ""
+
+    def provides_for(self, n: int) -> str:
+        return self.provides.format(n=n)
 
     def to_json(self) -> dict:
-        return {"name": self.name, "channels": self.channels}
+        return {"name": self.name, "channels": self.channels, "format": self.format}
 
 
 @dataclass(frozen=True)
@@ -126,6 +140,8 @@ class Technique:
     requires: tuple[str, ...] = ()   # scene passes it reads the output of (built once a scene)
     quality: dict = field(default_factory=dict)   # param -> Quality (its cost/accuracy knobs)
     min_size: tuple[int, int] = (1, 1)   # smallest output (w, h) its neighbourhoods make sense at
+    repeat: int = 1              # instances a frame runs, each reading the one before (pyramid)
+    repeat_scale: float = 1.0    # instance n runs at repeat_scale ** n of the frame's size
     folder: Path = field(default=Path("."), compare=False)
 
     @property
@@ -186,7 +202,9 @@ def _load(folder: Path) -> Technique:
         stage=data.get("stage", ""), requires=tuple(data.get("requires", ())),
         quality={n: Quality(tuple(q["values"]), q["truth"], q.get("doc", ""))
                  for n, q in data.get("quality", {}).items()},
-        min_size=tuple(data.get("min_size", (1, 1))), folder=folder)
+        min_size=tuple(data.get("min_size", (1, 1))), repeat=data.get("repeat", 1),
+        repeat_scale=data.get("repeat_scale", 1.0),
+        folder=folder)
 
 
 @functools.cache

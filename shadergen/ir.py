@@ -59,6 +59,23 @@ class Material:
 
 
 @dataclass
+class FrameOutput:
+    """`output NAME = material.slot.output`: a resource the engine reads from the frame."""
+    name: str
+    material: str
+    slot: str
+    output: str
+    span: Span | None = None
+
+    @property
+    def resource(self) -> str:
+        return f"{self.material}.{self.slot}.{self.output}"
+
+    def to_json(self) -> dict:
+        return {"name": self.name, "resource": self.resource}
+
+
+@dataclass
 class Scene:
     name: str
     file: str
@@ -67,10 +84,14 @@ class Scene:
     resolution: tuple[int, int] = DEFAULT_RESOLUTION
     settings: dict = field(default_factory=dict)
     span: Span | None = None
+    outputs: list[FrameOutput] = field(default_factory=list)   # the frame's; none: no frame
 
     def to_json(self) -> dict:
-        return {"name": self.name, "targets": self.targets, "resolution": list(self.resolution),
-                "settings": self.settings, "materials": [m.to_json() for m in self.materials]}
+        d = {"name": self.name, "targets": self.targets, "resolution": list(self.resolution),
+             "settings": self.settings, "materials": [m.to_json() for m in self.materials]}
+        if self.outputs:
+            d["outputs"] = [o.to_json() for o in self.outputs]
+        return d
 
 
 @dataclass

@@ -11,6 +11,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from . import __version__, ir
+from .bindings import interface
 from .atomic import replace_folder, write_text
 from .catalog import techniques
 from .errors import fail
@@ -18,7 +19,22 @@ from .plan import Plan, Variant, uniform_name
 from .render import render_variant
 from .target import targets
 
-SCHEMA = 1
+SCHEMA = 2          # 2: interface, pipeline, conventions, frame, support files
+
+# What every program of every pack assumes; validation runs under the same (docs/pack.md).
+CONVENTIONS = {
+    "pixel_origin": "bottom-left: row 0 of every image is pixel y = 0 (GL's window origin); "
+                    "a host with a top-left origin flips rows on upload and readback",
+    "texel_centres": "pixel (x, y) is at (x + 0.5, y + 0.5); uv = (pixel + 0.5) / sg_size",
+    "address": "clamp_to_edge for every texture, nearest or linear as each input declares",
+    "output_clear": [0.0, 0.0, 0.0, 0.0],
+    "sg_size": "the program's output size in pixels (ivec2 / int2): set it on every program",
+    "formats": "float32 | float16 | unorm8: how a resource is stored (RGBA); a program reads "
+               "and writes float values, the host stores them in the declared format",
+}
+# A screen pass is one full-screen draw, no blending, depth or culling.
+SCREEN_PIPELINE = {"blend": "none", "depth_test": False, "depth_write": False,
+                   "cull": "none", "topology": "triangles", "vertices": 3}
 
 
 @dataclass
@@ -38,15 +54,26 @@ class Pack:
     entries: list[PackEntry]
     source_file: str = ""
     error_budget: float | None = None    # the scene's, tightening every tolerance
+    frame: dict | None = None            # frame.Frame.to_json() with each pass's programs
+
+    @property
+    def support(self) -> dict[str, str]:
+        """Files every program of a target shares (the full-screen vertex program), by path."""
+        return dict(v for v in (e.variant.target.vertex_program for e in self.entries) if v)
 
     def manifest(self) -> dict:
-        return {
+        m = {
             "schema": SCHEMA, "generator": f"shadergen {__version__}",
             "scene": self.scene, "source": self.source_file,
             "resolution": list(self.resolution), "error_budget": self.error_budget,
             "targets": sorted({e.variant.target.name for e in self.entries}),
+            "conventions": CONVENTIONS,
+            "support": sorted(self.support),
             "variants": [_variant_json(e) for e in self.entries],
         }
+        if self.frame is not None:
+            m["frame"] = self.frame
+        return m
 
 
 def _variant_json(e: PackEntry) -> dict:
@@ -60,13 +87,28 @@ def _variant_json(e: PackEntry) -> dict:
                      for p in v.uniforms],
         "outputs": [o.to_json() for o in t.outputs.values()],
         "params": {k: p.to_json() for k, p in sorted(v.params.items())},
+        "interface": interface(v),
+        "pipeline": SCREEN_PIPELINE if v.stage == "frag" else None,
     }
+
+
+def _frame_json(plan: Plan) -> dict | None:
+    """The plan's frame graph, each pass naming its program per target."""
+    if plan.frame is None:
+        return None
+    files = {(v.material, v.slot, v.target.name): v.file for v in plan.variants}
+    out = plan.frame.to_json()
+    for p in out["passes"]:
+        p["programs"] = {t: files[(p["material"], p["slot"], t)] for t in plan.targets
+                         if (p["material"], p["slot"], t) in files}
+    return out
 
 
 def build_pack(plan: Plan) -> Pack:
     return Pack(plan.scene.name, plan.scene.resolution,
                 [PackEntry(v, render_variant(v)) for v in plan.variants],
-                Path(plan.scene.file).name, plan.scene.settings.get("error_budget"))
+                Path(plan.scene.file).name, plan.scene.settings.get("error_budget"),
+                _frame_json(plan))
 
 
 def is_pack(folder: Path) -> bool:
@@ -94,6 +136,8 @@ def write_pack(pack: Pack, dest: Path) -> Path:
             f = tmp / e.variant.file
             f.parent.mkdir(parents=True, exist_ok=True)
             f.write_text(e.source, encoding="utf-8", newline="\n")
+        for path, text in pack.support.items():
+            (tmp / path).write_text(text, encoding="utf-8", newline="\n")
         (tmp / "manifest.json").write_text(
             json.dumps(pack.manifest(), indent=2, sort_keys=True) + "\n", encoding="utf-8")
     return replace_folder(dest, fill)
@@ -208,4 +252,7 @@ def load_pack(folder: Path) -> Pack:
         if any(e.variant.file == v.file for e in entries):
             raise _pack_error(mpath, f"{vj['file']} is listed twice")
         entries.append(entry)
-    return Pack(m["scene"], tuple(res), entries, m.get("source", ""), budget)
+    frame = m.get("frame")
+    if frame is not None and not isinstance(frame, dict):
+        raise _pack_error(mpath, "frame is not an object")
+    return Pack(m["scene"], tuple(res), entries, m.get("source", ""), budget, frame)

@@ -65,6 +65,7 @@ class Plan:
     # one line per target that the scene asks for but that lacks some of its techniques
     # (target.toml `techniques`): those variants are not planned
     notes: list[str] = field(default_factory=list)
+    frame: object = None         # frame.Frame when the scene declares frame outputs
 
     @property
     def techniques(self) -> list[str]:
@@ -77,9 +78,12 @@ class Plan:
         return [t for t in self.scene.targets if t in planned]
 
     def to_json(self) -> dict:
-        return {"scene": self.scene.name, "targets": self.targets,
-                "resolution": list(self.scene.resolution), "techniques": self.techniques,
-                "variants": [v.to_json() for v in self.variants]}
+        d = {"scene": self.scene.name, "targets": self.targets,
+             "resolution": list(self.scene.resolution), "techniques": self.techniques,
+             "variants": [v.to_json() for v in self.variants]}
+        if self.frame is not None:
+            d["frame"] = self.frame.to_json()
+        return d
 
 
 # Scene passes are planned under this name: a DSL keyword, so no material can take it.
@@ -134,7 +138,11 @@ def select(variants: list, materials=(), techniques_=()) -> list:
 
 
 def make_plan(scene: ir.Scene, only_targets: list[str] | None = None) -> Plan:
+    """Every variant the scene needs; with frame outputs, less the passes none of them reads
+    (culled: `check --plan` lists each with why)."""
+    from .frame import build_frame
     cat, tgt = techniques(), targets()
+    frame = build_frame(scene)
     names = [t for t in scene.targets if only_targets is None or t in only_targets]
     variants = [Variant(m.name, u.slot, cat[u.technique], tgt[t], u.params, u.span)
                 for m in scene.materials for u in m.uses for t in names]
@@ -150,4 +158,7 @@ def make_plan(scene: ir.Scene, only_targets: list[str] | None = None) -> Plan:
         if lacking:
             notes.append(f"target {tn} has no form of {', '.join(lacking)}: not emitted for "
                          f"{tn} (targets/{tgt[tn].folder.name}/target.toml `techniques`)")
-    return Plan(scene, [v for v in variants if v.target.emits(v.technique.name)], notes)
+    if frame is not None:
+        live = {(p.material, p.slot) for p in frame.passes}
+        variants = [v for v in variants if (v.material, v.slot) in live]
+    return Plan(scene, [v for v in variants if v.target.emits(v.technique.name)], notes, frame)

@@ -96,6 +96,13 @@ class Target:
         return f"shadergen.targets.{path.parent.name}.{name}" if path.is_file() else None
 
     @property
+    def vertex_program(self) -> tuple[str, str] | None:
+        """(path in the pack, source) of the full-screen vertex program its fragment passes
+        are drawn with (target.toml [vertex]), or None for a target without one."""
+        v = self.options.get("vertex")
+        return (v["pack"], self.file(v["file"]).read_text(encoding="utf-8")) if v else None
+
+    @property
     def prelude_path(self) -> Path:
         return self.file("prelude.j2")
 

@@ -417,7 +417,8 @@ DOC = ROOT / "docs" / "dsl.md"
 
 def test_every_error_code_is_in_the_docs_catalogue():
     used = set()
-    for f in list((ROOT / "shadergen" / "dsl").glob("*.py")) + [ROOT / "shadergen" / "render.py"]:
+    for f in list((ROOT / "shadergen" / "dsl").glob("*.py")) + [ROOT / "shadergen" / "render.py",
+                                                                ROOT / "shadergen" / "frame.py"]:
         used |= set(re.findall(r'code="([EW]-[a-z-]+)"', f.read_text()))
     catalogue = set(re.findall(r"^\| `([EW]-[a-z-]+)` \|", DOC.read_text(), re.M))
     assert used and used <= catalogue, used - catalogue

@@ -96,9 +96,10 @@ class Name:
 
 @dataclass
 class SceneStmt:
-    """``use a, b`` / ``targets t, u`` (names) or ``setting = value`` (kind "setting")."""
+    """``use a, b`` / ``targets t, u`` (names), ``output name = material.slot.output`` (the
+    four names) or ``setting = value`` (kind "setting")."""
 
-    kind: str                 # "use" | "targets" | "setting"
+    kind: str                 # "use" | "targets" | "output" | "setting"
     names: list[Name] = field(default_factory=list)
     setting: Arg | None = None
     span: Span | None = field(**_NOSPAN)
@@ -117,6 +118,11 @@ class SceneDecl:
     @property
     def targets(self) -> list[tuple[str, Span]]:
         return [(n.name, n.span) for s in self.body if s.kind == "targets" for n in s.names]
+
+    @property
+    def outputs(self) -> list[list[Name]]:
+        """Each ``output`` statement's names: the frame output, material, slot, output."""
+        return [s.names for s in self.body if s.kind == "output"]
 
     @property
     def settings(self) -> list[Arg]:

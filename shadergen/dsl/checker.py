@@ -322,7 +322,41 @@ class _Checker:
             self.warn(f"scene '{s.name}' uses no material", s.span, code="W-empty-scene",
                       hint="add `use <material>`")
         return ir.Scene(s.name, s.span.file if s.span else "", list(used.values()),
-                        tnames or sorted(targets()), resolution, settings, s.span)
+                        tnames or sorted(targets()), resolution, settings, s.span,
+                        self.frame_outputs(s, used))
+
+    def frame_outputs(self, s: ast.SceneDecl, used: dict[str, ir.Material]) -> list:
+        """`output NAME = material.slot.output`: each part names what the scene has."""
+        out: list[ir.FrameOutput] = []
+        for name, mat, slot, output in s.outputs:
+            self.name(name.name, name.span, "frame output")
+            if any(o.name == name.name for o in out):
+                self.error(f"frame output '{name.name}' is declared twice", name.span,
+                           code="E-duplicate")
+                continue
+            m = used.get(mat.name)
+            if m is None:
+                if not self.incomplete:
+                    self.error(f"frame output '{name.name}' reads material '{mat.name}', which "
+                               f"scene '{s.name}' does not use", mat.span,
+                               hint=self.suggest(mat.name, used) or
+                               f"add `use {mat.name}`, or name one of: {', '.join(used)}",
+                               code="E-unknown-material")
+                continue
+            use = next((u for u in m.uses if u.slot == slot.name), None)
+            if use is None:
+                self.error(f"material '{m.name}' has no slot '{slot.name}'", slot.span,
+                           hint="its slots: " + ", ".join(u.slot for u in m.uses),
+                           code="E-unknown-slot")
+                continue
+            outputs = techniques()[use.technique].outputs
+            if output.name not in outputs:
+                self.error(f"{use.technique} (slot '{slot.name}' of '{m.name}') has no output "
+                           f"'{output.name}'", output.span,
+                           hint="its outputs: " + ", ".join(outputs), code="E-unknown-output")
+                continue
+            out.append(ir.FrameOutput(name.name, m.name, slot.name, output.name, name.span))
+        return out
 
     def resolution(self, v: ast.Value) -> tuple[int, int] | None:
         comps = v.value if v.kind == "tuple" else []

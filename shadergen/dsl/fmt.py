@@ -176,6 +176,9 @@ class _Formatter:
             return [f"{s.kind} {s.name}{typ}{val}"]
         if s.kind == "setting":
             return [f"{s.setting.name} = {format_value(s.setting.value)}"]
+        if s.kind == "output":
+            name, *path = (n.name for n in s.names)
+            return [f"output {name} = {'.'.join(path)}"]
         return self.wrap(s.kind, [n.name for n in s.names])
 
     def fill(self, head: str, args: list[str], close: str) -> list[str] | None:

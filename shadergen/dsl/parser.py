@@ -35,9 +35,10 @@ uniform_decl: "uniform" NAME ":" NAME ["=" value]
 const_decl: "const" NAME [":" NAME] "=" value
 arg: NAME ":" value
 scene: "scene" NAME "{" _sstmt* "}"
-_sstmt: use | targets | setting
+_sstmt: use | targets | output | setting
 use: "use" NAME ("," NAME)*
 targets: "targets" NAME ("," NAME)*
+output: "output" NAME "=" NAME "." NAME "." NAME
 setting: NAME "=" value
 ?value: number | tuple | list | record | ident | uniform | string | color
 number: NUMBER

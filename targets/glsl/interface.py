@@ -11,9 +11,6 @@ from __future__ import annotations
 
 # entry_comp.j2's layout(local_size_x = 8, local_size_y = 8) in;
 COMPUTE_LOCAL_SIZE = (8, 8, 1)
-# GL's full-screen convention for fragment passes: one triangle from gl_VertexID
-# (the pack's fullscreen.vert), three vertices, no vertex buffer.
-FULLSCREEN = {"vertex_program": "fullscreen.vert", "topology": "triangles", "vertices": 3}
 
 
 def complete(v, common: dict) -> dict:
@@ -27,5 +24,7 @@ def complete(v, common: dict) -> dict:
         out["dispatch"] = "ceil(sg_size / local_size)"
     else:
         out["outputs"] = [{**o, "location": o["index"]} for o in common["outputs"]]
-        out["draw"] = dict(FULLSCREEN)
+        # one triangle from gl_VertexID (the target's [vertex] program), no vertex buffer
+        out["draw"] = {"vertex_program": v.target.vertex_program[0], "topology": "triangles",
+                       "vertices": 3}
     return out

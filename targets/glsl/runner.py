@@ -29,13 +29,6 @@ import numpy as np
 from shadergen.runners.base import (PROBE_N, BackendUnavailable, CompileError, Runner,
                                     RunRequest, env_index, parse_device, with_defines)
 
-# A full-screen triangle from gl_VertexID: no vertex buffer needed.
-_VERTEX = """#version 450 core
-void main() {
-    vec2 p = vec2(float((gl_VertexID << 1) & 2), float(gl_VertexID & 2));
-    gl_Position = vec4(p * 2.0 - 1.0, 0.0, 1.0);
-}
-"""
 # The linear-filter probe (Runner.filter_weights): pixel i samples between the two texels
 # of `t` at fraction (i + 0.37) / PROBE_N.
 _PROBE = f"""#version 450 core
@@ -46,6 +39,13 @@ void main() {{
     o = texture(t, vec2((0.5 + f) * 0.5, 0.5));
 }}
 """
+def vertex_source(target: str) -> str:
+    """The target's full-screen vertex program (target.toml [vertex]): the file the pack
+    ships is the one validation draws with."""
+    from shadergen.target import targets
+    return targets()[target].vertex_program[1]
+
+
 _LOCAL_SIZE = re.compile(r"layout\s*\(([^)]*\blocal_size_[xyz]\b[^)]*)\)\s*in\s*;")
 
 
@@ -118,7 +118,7 @@ class GLSLRunner(Runner):
         if prog is None:
             try:
                 prog = self.ctx.compute_shader(source) if compute else \
-                    self.ctx.program(vertex_shader=_VERTEX, fragment_shader=source)
+                    self.ctx.program(vertex_shader=vertex_source(GLSLRunner.name), fragment_shader=source)
             except Exception as e:
                 raise CompileError(str(e))
             self._programs[source] = prog

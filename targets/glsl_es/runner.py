@@ -9,14 +9,8 @@ driver evaluates mediump/lowp as highp, so this checks ES *semantics*, not fp16 
 from __future__ import annotations
 
 from shadergen.runners.base import BackendUnavailable, CompileError
-from shadergen.targets.glsl.runner import GLSLRunner
+from shadergen.targets.glsl.runner import GLSLRunner, vertex_source
 
-_VERTEX_ES = """#version 310 es
-void main() {
-    vec2 p = vec2(float((gl_VertexID << 1) & 2), float(gl_VertexID & 2));
-    gl_Position = vec4(p * 2.0 - 1.0, 0.0, 1.0);
-}
-"""
 
 
 class GLSLESRunner(GLSLRunner):
@@ -37,7 +31,7 @@ class GLSLESRunner(GLSLRunner):
         prog = self._programs.get(source)
         if prog is None:
             try:
-                prog = self.ctx.program(vertex_shader=_VERTEX_ES, fragment_shader=source)
+                prog = self.ctx.program(vertex_shader=vertex_source(self.name), fragment_shader=source)
             except Exception as e:
                 raise CompileError(str(e))
             self._programs[source] = prog
