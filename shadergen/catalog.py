@@ -107,6 +107,16 @@ class Tolerance:
     max_abs: float
     reason: str
     max_abs_cross: float | None = None   # GLSL vs OpenCL; defaults to max_abs
+    # how far the outputs move per unit change of the inputs (the sum of |d out / d in| over
+    # the inputs): the frame's chain bound (frame_validate.py); 1 for filters, lerps, blends;
+    # "k * param" where it scales with a parameter
+    input_gain: float | str = 1.0
+
+    def gain(self, params: dict) -> float:
+        if not isinstance(self.input_gain, str):
+            return float(self.input_gain)
+        k, name = (s.strip() for s in self.input_gain.split("*"))
+        return float(k) * float(params[name])
 
     @property
     def cross(self) -> float:

@@ -386,10 +386,13 @@ class _Progress:
                    "256x256 up, else 1).")
 @click.option("--markdown", is_flag=True,
               help="Print one row per technique (worst error per backend) as Markdown.")
+@click.option("--frame", "whole_frame", is_flag=True,
+              help="Run the scene's frame graph chained (every pass on what the passes before "
+                   "it stored) against the chained float64 reference (docs/pack.md).")
 @_guard
 def validate(source, scene, backends, materials, techniques_, size, defines, seed, as_json,
-             report_dir,
-             device_specs, progress, require_backends, allow_outside_imports, markdown, jobs):
+             report_dir, device_specs, progress, require_backends, allow_outside_imports,
+             markdown, jobs, whole_frame):
     """Run every backend on identical inputs and diff against the float64 reference.
 
     SOURCE is a .sg file (built in memory) or a pack folder / manifest.json (validates the
@@ -418,6 +421,10 @@ def validate(source, scene, backends, materials, techniques_, size, defines, see
             for note in plan.notes:
                 click.echo(f"note: {note}", err=True)
         pack = build_pack(plan)
+    if whole_frame and (materials or techniques_):
+        raise fail("--frame validates the whole frame: --material and --technique do not "
+                   "apply", hint="drop them, or validate the passes alone without --frame",
+                   code="E-select")
     pack.entries = select(pack.entries, materials, techniques_)
     have = sorted({e.variant.target.name for e in pack.entries})
     for b in backends:
@@ -426,6 +433,9 @@ def validate(source, scene, backends, materials, techniques_, size, defines, see
                        hint="it has: " + ", ".join(have))
     devices = _devices(device_specs, targets())
     only = list(backends) or None
+    if whole_frame:
+        return _validate_frame(pack, _size(size), only, seed, devices, as_json, markdown,
+                               require_backends)
     cases = count_cases(pack, only)
     bar = _Progress(cases, progress)
     try:
@@ -461,6 +471,38 @@ def validate(source, scene, backends, materials, techniques_, size, defines, see
         skipped = f", {', '.join(sorted(report.skipped))} SKIPPED" if report.skipped else ""
         click.echo(f"validation passed: scene {report.scene}, {report.size[0]}x{report.size[1]}, "
                    f"{report.ran} backend run(s){skipped} in {report.seconds:.1f} s")
+
+
+def _validate_frame(pack, size, only, seed, devices, as_json, markdown, require_backends):
+    """validate --frame: the chained frame's per-resource table, the exit codes of validate."""
+    from .frame_validate import markdown as frame_markdown, validate_frame
+    from .validate import _why as why
+    report = validate_frame(pack, size, only, seed, devices)
+    if as_json:
+        click.echo(json.dumps(report.to_json(), indent=2))
+    else:
+        click.echo(frame_markdown(report))
+    skipped = {t: s for t, s in report.backends.items() if s.startswith("skipped")}
+    for t, s in sorted(report.backends.items()):
+        if s != "ok":
+            click.echo(f"{s.split(':')[0]}: {t}: {s.split(': ', 1)[1]}", err=True)
+    if skipped and require_backends:
+        sys.exit(ExitCode.MISSING_BACKEND)
+    if not report.ran:
+        click.echo("error: no backend could run the frame; nothing was validated", err=True)
+        sys.exit(ExitCode.MISSING_BACKEND)
+    if not report.ok:
+        for r in report.resources:
+            for kind, ms in (("isolated", r.isolated), ("chained", r.chained)):
+                for t, m in ms.items():
+                    if not m.ok:
+                        click.echo(f"FAILED: {t}: {r.name} ({kind}): {why(m)}", err=True)
+        click.echo(f"frame validation FAILED for scene {report.scene}", err=True)
+        sys.exit(ExitCode.CHECK_FAILED)
+    if not (as_json or markdown):
+        click.echo(f"frame validation passed: scene {report.scene}, {report.size[0]}x"
+                   f"{report.size[1]}, {len(report.resources)} resource(s) on "
+                   f"{', '.join(report.ran)} in {report.seconds:.1f} s")
 
 
 def catalogue_markdown() -> str:

@@ -7,9 +7,10 @@ from names: an input reads the output of another pass of the same material whose
 `provides` is the input's kind, else a scene pass's, else it is an external resource of that
 kind (what the engine provides: G-buffer, depth, back buffer, lights), shared by every pass
 that reads the kind. Each resource has a format (the producer's output format, or the
-readers'), a scale relative to the frame's resolution (a pass runs at the frame's size, or
-instance n of a repeated one at `repeat_scale ** n` of it), a clear value (0) and is sampled
-with each reader's filter.
+readers'), a scale relative to the frame's resolution (a pass runs at the frame's size;
+instance n of a repeated one at `repeat_scale ** n` of it; a pass that reads only external
+resources at the size its readers read it at), a clear value (0) and is sampled with each
+reader's filter. An external resource is one per kind and size (`kind@0.5`).
 
 Passes are ordered from their reads (a cycle is an error) and passes whose outputs no frame
 output needs are culled, with the reason kept for `check --plan`. A read whose format or
@@ -66,24 +67,9 @@ class Frame:
     outputs: list[ir.FrameOutput]
     culled: list[tuple[str, str]]         # (pass id, why)
 
-    def pass_(self, pid: str) -> Pass:
-        return next(p for p in self.passes if p.id == pid)
-
     @property
     def externals(self) -> list[Resource]:
         return [r for r in self.resources.values() if r.producer is None]
-
-    def chain(self, resource: str) -> list[str]:
-        """The resources `resource` is computed from, nearest first (for error growth)."""
-        seen, todo = [], [resource]
-        while todo:
-            r = self.resources[todo.pop(0)]
-            if r.producer is not None:
-                for up in self.pass_(r.producer).reads.values():
-                    if up not in seen:
-                        seen.append(up)
-                        todo.append(up)
-        return seen
 
     def to_json(self) -> dict:
         return {"passes": [p.to_json() for p in self.passes],
@@ -119,13 +105,22 @@ def build_frame(scene: ir.Scene) -> Frame | None:
     resources: dict[str, Resource] = {}
     by_id = {p.id: p for p in passes}
     order = _order(passes, providers)
+    wiring = {p.id: [(i, kind, src) for i in p.technique.inputs.values()
+                     for kind, src in [_source(p, i, providers)]] for p in order}
+    for p in order:
+        # a pass reading only external resources runs at the size its readers read it at
+        if p.technique.repeat == 1 and not any(src for _, _, src in wiring[p.id]):
+            wants = {q.scale * i.scale for q in order for i, _, src in wiring[q.id]
+                     if src and src.rsplit(".", 1)[0] == p.id}
+            if len(wants) == 1:
+                p.scale = wants.pop()
     for p in order:                      # producers first: their scales are known
-        wired = [(i, kind, src) for i in p.technique.inputs.values()
-                 for kind, src in [_source(p, i, providers)]]
-        for i, kind, src in wired:
+        for i, kind, src in wiring[p.id]:
             want = p.scale * i.scale
+            # the engine provides each kind once per size it is read at
+            name = kind if want == 1 else f"{kind}@{want:g}"
             r = resources[src] if src else resources.setdefault(
-                kind, Resource(kind, i.format, want, None, kind))
+                name, Resource(name, i.format, want, None, kind))
             _check_read(p, i, r, want)
             p.reads[i.name] = r.name
         for o in p.technique.outputs.values():
