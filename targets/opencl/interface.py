@@ -4,7 +4,8 @@ manifest (shadergen/bindings.py).
 The kernel takes each input as a read_only image2d_t (declared order), each uniform by
 value (sorted by name), each output as a __global float4 * buffer of width * height pixels
 (row y at y * width), then `const int2 sg_size`; the global size is (width, height), the
-local size the implementation's choice (NULL).
+local size the implementation's choice (NULL). The kernel declares its own samplers (clamp to
+edge; nearest or linear per input), so a host passes images only.
 """
 from __future__ import annotations
 
@@ -20,4 +21,6 @@ def complete(v, common: dict) -> dict:
     args.append({"name": "sg_size", "kind": "value", "type": "int2"})
     for i, a in enumerate(args):
         a["index"] = i
-    return {**common, "kernel_args": args, "global_size": "sg_size", "local_size": None}
+    # the options validation builds it with (target.toml build_options): OpenCL C 1.2
+    return {**common, "kernel_args": args, "global_size": "sg_size", "local_size": None,
+            "build_options": list(v.target.options.get("build_options", []))}
