@@ -10,6 +10,8 @@ The pass graph comes from the techniques' ``requires`` (technique.toml): manifes
 records no graph of its own, and load_pack has checked that every program is what this
 shadergen generates for its technique. An edge runs from the program(s) of the required
 technique (the scene pass, e.g. ``scene.pyramid``) to each program that reads it.
+A scene with frame outputs also has its frame graph in the manifest (docs/pack.md): `frame`
+is that, as recorded, and the text output lists its passes in execution order.
 The JSON keys are documented in docs/validation.md ("Inspecting a pack").
 """
 from __future__ import annotations
@@ -72,6 +74,7 @@ def inspect_pack(pack: str | Path) -> dict:
         "error_budget": loaded.error_budget, "targets": manifest["targets"],
         "bytes": sum(p["bytes"] for p in programs), "programs": programs,
         "graph": _graph(programs),
+        "frame": manifest.get("frame"),
     }
 
 
@@ -160,4 +163,12 @@ def format_text(info: dict) -> str:
         lines.append("  no graph recorded (no technique of the pack requires a scene pass)")
     lines += _table([(", ".join(e["from"]) or "(not in pack)", f"({e['technique']})", "->",
                       e["to"], f"({e['to_technique']})") for e in info["graph"]], "  ")
+    if info["frame"]:
+        lines += ["", "frame (passes in execution order; input <- resource)"]
+        lines += _table([(p["id"], f"({p['technique']})", f"x{p['scale']:g}",
+                          ", ".join(f"{i} <- {r}" for i, r in p["reads"].items()))
+                         for p in info["frame"]["passes"]], "  ")
+        lines += ["  outputs: " + ", ".join(f"{o['name']} = {o['resource']}"
+                                            for o in info["frame"]["outputs"])]
+        lines += [f"  culled: {c['pass']}: {c['why']}" for c in info["frame"]["culled"]]
     return "\n".join(lines)
