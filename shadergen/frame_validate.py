@@ -9,18 +9,19 @@ in the same format. For every resource a pass writes the report gives:
 - isolated: the pass run on the reference chain's stored inputs against the reference,
   gated by the technique's own tolerance (what per-pass validation checks);
 - chained: the pass run on the backend's own chain, gated by the chain bound
-  tol(pass) + gain(pass) * max over its inputs of (bound(input) + step(input)),
-  where step is one storage step of the input's format at its largest value (a value that
-  differs by e can round one step further) and gain the technique's declared bound on how
-  much its output moves per unit change of its inputs ([tolerance] input_gain, default 1:
-  filters, lerps and blends of their inputs). External inputs are identical: bound 0.
+  tol(pass) + gain(pass) * (the largest difference, measured, between what this backend's
+  chain stored in the pass's inputs and what the reference chain stored there),
+  gain being the technique's declared bound on how much its outputs move per unit change of
+  its inputs ([tolerance] input_gain, default 1: filters, lerps and blends of their inputs).
+  A value a pass gets within its tolerance can still store one format step apart (an RGBA8
+  code, a half-float ULP): the measured input difference carries that down the chain.
+  External inputs are identical: a pass reading only those is gated by its tolerance.
 
 Linearly filtered passes run their exact-filtering form (SG_EXACT_FILTERING), the form
 per-pass validation gates (docs/validation.md, "Texture filtering").
 """
 from __future__ import annotations
 
-import math
 import time
 from dataclasses import dataclass, field, replace
 
@@ -36,21 +37,9 @@ from .errors import fail
 from .runners.base import EXACT_FILTERING
 from .validate import _tolerance, param_values, request_for
 
-# float significand bits per storage format (a unorm8 step is 1/255 whatever the value)
-_SIGNIFICAND = {"float32": 23, "float16": 10}
-
-
 def scaled(size: tuple[int, int], scale: float) -> tuple[int, int]:
     """A resource's (width, height) at `scale` of the frame's size (as inputs.input_size)."""
     return max(1, round(size[0] * scale)), max(1, round(size[1] * scale))
-
-
-def storage_step(fmt: str, values: np.ndarray) -> float:
-    """The largest step between stored values of `fmt` around `values`."""
-    if fmt == "unorm8":
-        return 1.0 / 255.0
-    top = float(np.max(np.abs(values))) if values.size else 0.0
-    return 0.0 if top == 0 else 2.0 ** (math.floor(math.log2(top)) - _SIGNIFICAND[fmt])
 
 
 def external_inputs(frame: dict, size: tuple[int, int], seed: int = 0) -> dict[str, np.ndarray]:
@@ -66,10 +55,11 @@ class ResourceResult:
     pass_id: str
     technique: str
     tolerance: float            # the technique's own (isolated gate)
-    bound: float                # the chain bound (chained gate)
+    gain: float                 # its declared input gain
     chain: list[str]            # the produced resources it is computed from, nearest first
     isolated: dict[str, Metrics] = field(default_factory=dict)   # target -> metrics
-    chained: dict[str, Metrics] = field(default_factory=dict)
+    chained: dict[str, Metrics] = field(default_factory=dict)    # gated by the chain bound
+    input_error: dict[str, float] = field(default_factory=dict)  # target -> measured
 
     @property
     def ok(self) -> bool:
@@ -77,8 +67,8 @@ class ResourceResult:
 
     def to_json(self) -> dict:
         return {"resource": self.name, "pass": self.pass_id, "technique": self.technique,
-                "tolerance": self.tolerance, "bound": self.bound, "chain": self.chain,
-                "ok": self.ok,
+                "tolerance": self.tolerance, "input_gain": self.gain, "chain": self.chain,
+                "ok": self.ok, "input_error": self.input_error,
                 "isolated": {t: m.to_json() for t, m in self.isolated.items()},
                 "chained": {t: m.to_json() for t, m in self.chained.items()}}
 
@@ -149,20 +139,12 @@ def run_chain(frame: dict, entries: dict, target: str | None, externals: dict,
     return raw, stored
 
 
-def _bounds(frame: dict, entries: dict, ref_stored: dict, budget) -> dict[str, float]:
-    cat, formats = techniques(), {r["name"]: r["format"] for r in frame["resources"]}
-    params = {(m, s): param_values(e.variant) for (m, s, _), e in entries.items()}
-    produced = {r["name"] for r in frame["resources"] if not r["external"]}
-    bound: dict[str, float] = {}
-    for p in frame["passes"]:
-        t = cat[p["technique"]]
-        upstream = [bound[r] + storage_step(formats[r], ref_stored[r])
-                    for r in p["reads"].values() if r in produced]
-        gain = t.tolerance.gain(params[(p["material"], p["slot"])])
-        b = _tolerance(t.tolerance.max_abs, budget) + gain * max(upstream, default=0.0)
-        for r in p["writes"].values():
-            bound[r] = b
-    return bound
+def input_errors(frame: dict, stored: dict, ref_stored: dict) -> dict[str, float]:
+    """Per pass id: the largest difference between what a chain stored in its inputs and
+    what the reference chain stored there (0 for external inputs: both read the same)."""
+    return {p["id"]: max((float(np.max(np.abs(stored[r].astype(np.float64) - ref_stored[r])))
+                          for r in p["reads"].values()), default=0.0)
+            for p in frame["passes"]}
 
 
 def validate_frame(pack: Pack, size: tuple[int, int] | None = None,
@@ -178,15 +160,17 @@ def validate_frame(pack: Pack, size: tuple[int, int] | None = None,
     entries, cat = _entries(pack), techniques()
     externals = external_inputs(frame, size, seed)
     ref_raw, ref_stored = run_chain(frame, entries, None, externals, size)
-    bounds = _bounds(frame, entries, ref_stored, pack.error_budget)
     producers = {r["name"]: r["producer"] for r in frame["resources"]}
     results = []
     for p in frame["passes"]:
         t = cat[p["technique"]]
+        gain = t.tolerance.gain(param_values(entries[next(k for k in entries
+                                                          if k[:2] == (p["material"], p["slot"]))]
+                                             .variant))
         for o, r in p["writes"].items():
             results.append(ResourceResult(r, p["id"], t.name,
                                           _tolerance(t.tolerance.max_abs, pack.error_budget),
-                                          bounds[r], _chain(frame, r, producers)))
+                                          gain, _chain(frame, r, producers)))
     report = FrameReport(pack.scene, size, {o["name"]: o["resource"] for o in frame["outputs"]},
                          results, {}, seed=seed)
     report.images["reference"] = ref_raw
@@ -205,7 +189,7 @@ def validate_frame(pack: Pack, size: tuple[int, int] | None = None,
             report.backends[target] = f"skipped: {err}"
             continue
         try:
-            raw, _ = run_chain(frame, entries, target, externals, size, runner)
+            raw, stored = run_chain(frame, entries, target, externals, size, runner)
             iso, _ = run_chain(frame, entries, target, externals, size, runner, feed=ref_stored)
         except Exception as err:   # a compile or run failure of this backend, not the others'
             report.backends[target] = f"error: {type(err).__name__}: {str(err)[:300]}"
@@ -213,10 +197,13 @@ def validate_frame(pack: Pack, size: tuple[int, int] | None = None,
         report.backends[target] = "ok"
         report.devices[target] = runner.describe()
         report.images[target] = raw
+        errors = input_errors(frame, stored, ref_stored)
         for res in results:
             ch = cat[res.technique].outputs[res.name.rsplit(".", 1)[1]].channels
+            res.input_error[target] = errors[res.pass_id]
+            bound = res.tolerance + res.gain * errors[res.pass_id]
             res.isolated[target] = compare(iso[res.name], ref_raw[res.name], res.tolerance, ch)
-            res.chained[target] = compare(raw[res.name], ref_raw[res.name], res.bound, ch)
+            res.chained[target] = compare(raw[res.name], ref_raw[res.name], bound, ch)
     report.seconds = time.perf_counter() - t0
     return report
 
@@ -236,19 +223,20 @@ def _chain(frame: dict, resource: str, producers: dict) -> list[str]:
 
 
 def markdown(report: FrameReport) -> str:
-    """One row per resource: isolated and chained worst error per backend, bound, chain."""
+    """One row per resource: per backend the isolated and the chained worst error, and the
+    chained run's input error (what the chain bound multiplies by the gain)."""
     ran = report.ran
-    head = ["resource", "pass", "tolerance", "chain bound"] + \
-        [f"{t} isolated / chained" for t in ran] + ["from"]
+    head = ["resource", "pass", "tolerance", "gain"] + \
+        [f"{t} isolated / chained (inputs off by)" for t in ran] + ["from"]
     rows = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     outs = {r: n for n, r in report.outputs.items()}
     for r in report.resources:
         name = f"**{r.name}** (output `{outs[r.name]}`)" if r.name in outs else r.name
-        cells = [name, r.technique, f"{r.tolerance:.1e}", f"{r.bound:.1e}"]
+        cells = [name, r.technique, f"{r.tolerance:.1e}", f"{r.gain:g}"]
         for t in ran:
             i, c = r.isolated[t], r.chained[t]
             mark = "" if (i.ok and c.ok) else " FAIL"
-            cells.append(f"{i.max_abs:.1e} / {c.max_abs:.1e}{mark}")
+            cells.append(f"{i.max_abs:.1e} / {c.max_abs:.1e} ({r.input_error[t]:.1e}){mark}")
         cells.append(" <- ".join(r.chain) or "externals")
         rows.append("| " + " | ".join(cells) + " |")
     return "\n".join(rows)

@@ -16,7 +16,7 @@ from shadergen.catalog import techniques
 from shadergen.dsl.checker import check_file
 from shadergen.errors import ShadergenError
 from shadergen.frame import build_frame
-from shadergen.frame_validate import storage_step, validate_frame
+from shadergen.frame_validate import validate_frame
 from shadergen.pack import build_pack, load_pack
 from shadergen.plan import make_plan
 from shadergen.runners import can_start
@@ -147,13 +147,6 @@ def test_the_schema_rejects_a_manifest_without_its_bindings(tmp_path):
         jsonschema.validate(manifest, SCHEMA)
 
 
-def test_storage_steps():
-    import numpy as np
-    assert storage_step("unorm8", np.zeros(3)) == 1 / 255
-    assert storage_step("float16", np.array([0.9, -1.5])) == 2.0 ** -10
-    assert storage_step("float32", np.array([3.0])) == 2.0 ** -22
-
-
 def _targets():
     return [t for t in ("glsl", "opencl") if can_start(t)]
 
@@ -167,9 +160,11 @@ def test_the_frame_validates_chained_and_its_errors_grow_where_storage_rounds(tm
     by = {r.name: r for r in report.resources}
     sky = by["refl.reflection_decode.hdr"]
     for t in report.ran:
-        # the RGBM8 buffer rounds: the chained decode errs more than the isolated one
+        # the RGBM8 buffer rounds: some code lands one step (1/255) from the reference
+        # chain's, and the chained decode errs more than the isolated one, within the bound
+        assert sky.input_error[t] == pytest.approx(1 / 255, rel=1e-3)
         assert sky.chained[t].max_abs > 10 * sky.isolated[t].max_abs
-        assert sky.chained[t].max_abs <= sky.bound
+        assert sky.chained[t].max_abs <= sky.tolerance + sky.gain * sky.input_error[t]
     assert by["scene.pyramid[3].level"].chain == ["scene.pyramid[2].level",
                                                   "scene.pyramid[1].level"]
 
