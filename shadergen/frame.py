@@ -7,10 +7,10 @@ from names: an input reads the output of another pass of the same material whose
 `provides` is the input's kind, else a scene pass's, else it is an external resource of that
 kind (what the engine provides: G-buffer, depth, back buffer, lights), shared by every pass
 that reads the kind. Each resource has a format (the producer's output format, or the
-readers'), a scale relative to the frame's resolution (a pass runs at the frame's size;
-instance n of a repeated one at `repeat_scale ** n` of it; a pass that reads only external
-resources at the size its readers read it at), a clear value (0) and is sampled with each
-reader's filter. An external resource is one per kind and size (`kind@0.5`).
+readers'), a scale relative to the frame's resolution (instance n of a repeated pass runs
+at `repeat_scale ** n` of the frame's size; any other pass at the size its readers read its
+outputs at, or the frame's size when nothing reads them), a clear value (0) and is sampled
+with each reader's filter. An external resource is one per kind and size (`kind@0.5`).
 
 Passes are ordered from their reads (a cycle is an error) and passes whose outputs no frame
 output needs are culled, with the reason kept for `check --plan`. A read whose format or
@@ -107,9 +107,8 @@ def build_frame(scene: ir.Scene) -> Frame | None:
     order = _order(passes, providers)
     wiring = {p.id: [(i, kind, src) for i in p.technique.inputs.values()
                      for kind, src in [_source(p, i, providers)]] for p in order}
-    for p in order:
-        # a pass reading only external resources runs at the size its readers read it at
-        if p.technique.repeat == 1 and not any(src for _, _, src in wiring[p.id]):
+    for p in reversed(order):            # readers first: a pass runs at the size they read
+        if p.technique.repeat == 1:      # it at (when they agree; else _check_read says so)
             wants = {q.scale * i.scale for q in order for i, _, src in wiring[q.id]
                      if src and src.rsplit(".", 1)[0] == p.id}
             if len(wants) == 1:
