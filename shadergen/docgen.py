@@ -1,8 +1,9 @@
-"""docs/techniques.md, generated from the technique folders: one command, and a test that
-fails when the committed page is stale (tests/test_docs.py).
+"""docs/techniques.md, generated from the technique folders, and README.md's table of every
+command option (shadergen/clidoc.py): one command, and a test that fails when either
+committed text is stale (tests/test_docs.py).
 
-    python -m shadergen.docgen            # rewrite docs/techniques.md
-    python -m shadergen.docgen --check    # exit 1 if it is stale
+    python -m shadergen.docgen            # rewrite docs/techniques.md and the README table
+    python -m shadergen.docgen --check    # exit 1 if either is stale
 
 The page is techniques/_docs/intro.md, then one part per section of
 techniques/_docs/sections.toml: its text (techniques/_docs/<section>.md) with, at its
@@ -25,6 +26,7 @@ MARK_TECHNIQUES = "<!-- techniques -->"
 MARK_CATALOGUE = "<!-- catalogue -->"
 MARK_TABLE = "<!-- section table -->"
 DOCS = Path(__file__).resolve().parents[1] / "docs" / "techniques.md"
+README = DOCS.parents[1] / "README.md"
 
 
 def _read(path: Path) -> str:
@@ -68,16 +70,19 @@ def page() -> str:
 
 
 def main(argv: list[str] | None = None) -> int:
+    from .clidoc import fill
     argv = sys.argv[1:] if argv is None else argv
-    text = page()
+    readme = README.read_text(encoding="utf-8")
+    wanted = {DOCS: page(), README: fill(readme)}
+    stale = [p for p, text in wanted.items() if p.read_text(encoding="utf-8") != text]
     if "--check" in argv:
-        if DOCS.read_text(encoding="utf-8") != text:
-            print(f"{DOCS} is stale: run `python -m shadergen.docgen`", file=sys.stderr)
-            return 1
-        return 0
+        for p in stale:
+            print(f"{p} is stale: run `python -m shadergen.docgen`", file=sys.stderr)
+        return 1 if stale else 0
     from .atomic import write_text
-    write_text(DOCS, text)
-    print(f"wrote {DOCS}")
+    for p in stale:
+        write_text(p, wanted[p])
+        print(f"wrote {p}")
     return 0
 
 

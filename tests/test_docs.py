@@ -17,3 +17,16 @@ def test_every_technique_documents_itself_in_its_folder():
         assert doc.startswith(f"### {name}: "), f"{name}/doc.md must open with its heading"
     placed = {c for s in docgen.sections() for c in s["categories"]}
     assert {t.category for t in techniques().values()} <= placed
+
+
+def test_the_readme_lists_every_command_and_option():
+    from shadergen.clidoc import fill
+    from shadergen.cli import main
+    readme = docgen.README.read_text(encoding="utf-8")
+    assert readme == fill(readme), "README.md's option table is stale: run " \
+                                   "`python -m shadergen.docgen`"
+    for name, cmd in main.commands.items():      # the table is of these very commands
+        assert f"#### `shadergen {name}`" in readme
+        for p in cmd.params:
+            if p.name != "help" and getattr(p, "opts", None):
+                assert f"`{p.opts[0]}" in readme, (name, p.opts)
