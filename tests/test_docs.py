@@ -20,13 +20,15 @@ def test_every_technique_documents_itself_in_its_folder():
 
 
 def test_the_readme_lists_every_command_and_option():
-    from shadergen.clidoc import fill
+    import click
+
     from shadergen.cli import main
+    from shadergen.clidoc import fill
     readme = docgen.README.read_text(encoding="utf-8")
     assert readme == fill(readme), "README.md's option table is stale: run " \
                                    "`python -m shadergen.docgen`"
     for name, cmd in main.commands.items():      # the table is of these very commands
         assert f"#### `shadergen {name}`" in readme
         for p in cmd.params:
-            if p.name != "help" and getattr(p, "opts", None):
+            if p.name != "help" and isinstance(p, click.Option):
                 assert f"`{p.opts[0]}" in readme, (name, p.opts)
