@@ -164,11 +164,22 @@ def validate_technique(technique: str, params: dict | None = None,
 
 def validate_file(path: str | Path, scene: str | None = None, backends: list[str] | None = None,
                   size: tuple[int, int] | None = None, seed: int = 0,
-                  devices: dict[str, str] | None = None) -> Report:
-    """Check, plan, generate and validate a .sg file's scene; returns the Report."""
+                  devices: dict[str, str] | None = None, *, defines=(), materials=(),
+                  techniques=(), include=(), frame: bool = False):
+    """Check, plan, generate and validate a .sg file's scene, as `shadergen validate` does
+    (`defines` as -D, `materials` / `techniques` as --material / --technique, `include` as
+    -I); returns the Report, or with `frame` the FrameReport of `validate --frame`."""
+    from .overrides import apply_defines
+    from .plan import select
+    from .resources import add_technique_roots
+    add_technique_roots(include)
     prog = check_file(path)
-    return validate_pack(build_pack(make_plan(prog.scene(scene))), size, backends, seed,
-                         devices=devices)
+    pack = build_pack(make_plan(apply_defines(prog.scene(scene), defines)))
+    if frame:
+        from .frame_validate import validate_frame
+        return validate_frame(pack, size, backends, seed, devices)
+    pack.entries = select(pack.entries, materials, techniques)
+    return validate_pack(pack, size, backends, seed, devices=devices)
 
 
 @dataclass
@@ -204,6 +215,10 @@ def build_scene(source: str | Path, out_dir: str | Path = "out", *, output=None,
     sc = apply_defines(prog.scene(scene), defines)
     plan = make_plan(sc, targets)
     plan.variants = select(plan.variants, materials, techniques_)
+    if plan.frame is not None and (materials or techniques_):
+        plan.frame = None          # a part of a frame is no frame a host could run
+        plan.notes.append(f"scene {sc.name}'s frame is not in the pack: --material / "
+                          f"--technique select part of it")
     if on_plan:
         on_plan(plan, prog)
     dest = Path(output) if output else Path(out_dir) / sc.name

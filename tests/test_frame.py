@@ -199,3 +199,15 @@ def test_cli_validates_the_example_frame_and_refuses_a_scene_without_one():
     assert "**sea.surface.color** (output `sea`)" in r.stdout
     r = sg("validate", "examples/glass.sg", "--frame")
     assert r.returncode == 2 and "declares no frame outputs" in r.stderr
+
+
+def test_the_api_validates_a_frame_and_a_selection_drops_the_frame(tmp_path):
+    if not _targets():
+        pytest.skip("skipped: neither glsl nor opencl can start here")
+    (tmp_path / "chain.sg").write_text(CHAIN)
+    report = api.validate_file(tmp_path / "chain.sg", backends=_targets(), frame=True,
+                               defines=["win.transparency.translucency=0.5"])
+    assert report.ok and {r.name for r in report.resources} >= {"refl.reflection_decode.hdr"}
+    built = api.build_scene(tmp_path / "chain.sg", output=tmp_path / "part", materials=["win"])
+    assert "frame" not in json.loads((built.folder / "manifest.json").read_text())
+    assert any("frame is not in the pack" in n for n in built.plan.notes)
