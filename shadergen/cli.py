@@ -435,7 +435,7 @@ def validate(source, scene, backends, materials, techniques_, size, defines, see
     only = list(backends) or None
     if whole_frame:
         return _validate_frame(pack, _size(size), only, seed, devices, as_json, markdown,
-                               require_backends)
+                               require_backends, report_dir)
     cases = count_cases(pack, only)
     bar = _Progress(cases, progress)
     try:
@@ -473,11 +473,15 @@ def validate(source, scene, backends, materials, techniques_, size, defines, see
                    f"{report.ran} backend run(s){skipped} in {report.seconds:.1f} s")
 
 
-def _validate_frame(pack, size, only, seed, devices, as_json, markdown, require_backends):
+def _validate_frame(pack, size, only, seed, devices, as_json, markdown, require_backends,
+                    report_dir):
     """validate --frame: the chained frame's per-resource table, the exit codes of validate."""
     from .frame_validate import markdown as frame_markdown, validate_frame
     from .validate import _why as why
     report = validate_frame(pack, size, only, seed, devices)
+    if report_dir:
+        from .frame_report import write_frame_report
+        click.echo(f"report: {write_frame_report(report, report_dir)}", err=True)
     if as_json:
         click.echo(json.dumps(report.to_json(), indent=2))
     else:

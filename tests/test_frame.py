@@ -184,7 +184,7 @@ def test_a_shader_reading_the_wrong_pyramid_level_fails_frame_validation(tmp_pat
     assert not report.ok and not any(m.ok for m in win.isolated.values())
 
 
-def test_cli_validates_the_example_frame_and_refuses_a_scene_without_one():
+def test_cli_validates_the_example_frame_and_refuses_a_scene_without_one(tmp_path):
     import subprocess
     import sys
 
@@ -193,10 +193,16 @@ def test_cli_validates_the_example_frame_and_refuses_a_scene_without_one():
                               capture_output=True, text=True, timeout=600)
     if not _targets():
         pytest.skip("skipped: neither glsl nor opencl can start here")
-    r = sg("validate", "examples/frame.sg", "--frame", "--size", "64x64")
+    r = sg("validate", "examples/frame.sg", "--frame", "--size", "64x64", "--report",
+           str(tmp_path / "rep"))
     assert r.returncode == 0, r.stdout + r.stderr
     assert "frame validation passed: scene frame, 64x64" in r.stdout
     assert "**sea.surface.color** (output `sea`)" in r.stdout
+    page = (tmp_path / "rep" / "frame.html").read_text()
+    data = json.loads((tmp_path / "rep" / "frame.json").read_text())
+    for res in data["resources"]:          # one picture per resource, linked from the page
+        img = f"img/{res['resource']}.png"
+        assert (tmp_path / "rep" / img).is_file() and img in page
     r = sg("validate", "examples/glass.sg", "--frame")
     assert r.returncode == 2 and "declares no frame outputs" in r.stderr
 
