@@ -200,9 +200,9 @@ def test_cli_validates_the_example_frame_and_refuses_a_scene_without_one(tmp_pat
     assert "**sea.surface.color** (output `sea`)" in r.stdout
     page = (tmp_path / "rep" / "frame.html").read_text()
     data = json.loads((tmp_path / "rep" / "frame.json").read_text())
-    for res in data["resources"]:          # one picture per resource, linked from the page
-        img = f"img/{res['resource']}.png"
-        assert (tmp_path / "rep" / img).is_file() and img in page
+    imgs = re.findall(r'<img src="([^"]+)"', page)   # one picture per resource, on disk
+    assert len(imgs) == len(data["resources"]) == len(set(imgs))
+    assert all((tmp_path / "rep" / i).is_file() for i in imgs)
     r = sg("validate", "examples/glass.sg", "--frame")
     assert r.returncode == 2 and "declares no frame outputs" in r.stderr
 
