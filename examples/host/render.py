@@ -3,7 +3,8 @@
 
     python examples/host/render.py PACK_DIR --out IMG_DIR [--target glsl|glsl_es|opencl]
         [--size WxH] [--externals FILE.npz] [--dump-externals FILE.npz] [--raw]
-        [--exact-filtering] [--repeat N] [--passes] [--sheet FILE.png]
+        [--dump-resources FILE.npz] [--exact-filtering] [--repeat N] [--passes]
+        [--sheet FILE.png]
 
 Imports numpy, moderngl (GL targets), pyopencl (opencl) and the standard library, nothing
 of shadergen: it is what an engine integrating a pack has to do, written out.
@@ -43,7 +44,7 @@ buffers...). Unless read from `--externals FILE.npz` (arrays (H, W, 4) float32 n
 resource name, at the resource's size), each is made here from its kind (the resource's
 `kind`: a kind read at two sizes, `semi_scene_id` and `semi_scene_id@0.5`, is one picture at
 two resolutions, as an engine's would be), format and size: for channel c,
-    v = 0.5 + 0.2 sin(2 pi (a1 u + b1 v) + p1) + 0.2 sin(2 pi (a2 u + b2 v) + p2),
+    value = 0.5 + 0.2 sin(2 pi (a1 u + b1 v) + p1) + 0.2 sin(2 pi (a2 u + b2 v) + p2),
 u, v = texel centre / size in [0, 1], the frequencies a, b in [0.5, 3) cycles per image and
 phases p from crc32 of "kind:format:c:k" -- deterministic, finite, smooth at any size, in
 [0.1, 0.9]: inside every format's range, and away from 0 (a roughness or a length of 0
@@ -54,15 +55,18 @@ not a physical scene (a normal is not unit length): an engine's buffers would be
 Output: one PNG per frame output, IMG_DIR/<output>.png, 8-bit RGB: clamp each of r, g, b to
 [0, 1], encode sRGB (the values are linear radiance / colour), round; alpha is dropped.
 `--raw` also writes IMG_DIR/<output>.npy, the float32 (H, W, 4) values as the pass wrote
-them (before storage), row 0 = bottom. `--sheet FILE.png`: every output in one contact sheet
-(4 per row, in the manifest's order, each scaled to 320 pixels wide and labelled).
+them (before storage), row 0 = bottom; `--dump-resources FILE.npz` every resource a pass
+wrote, likewise, named by resource (to find where two hosts part). `--sheet FILE.png`: every
+output in one contact sheet (4 per row, in the manifest's order, each scaled down to 320
+pixels wide and labelled).
 
 Timing: wall clock (time.perf_counter) around the frame's passes -- uploading the externals,
 every draw / dispatch, readback and storing of each pass's outputs up to the last one on the
 host; context creation, program compilation and external generation are outside it. llvmpipe
 and PoCL finish compiling on first use (draw-time state, work-group functions), so one
 untimed frame runs first; `--repeat N` (default 1) times N frames and prints the best;
-`--passes` adds each pass's share of it (its draw / dispatch, readback and storing).
+`--passes` adds each pass's share: its draw / dispatch with readback, and the host's
+storing of its outputs (quantize + upload).
 
 Devices, as shadergen picks them: SHADERGEN_GL_BACKEND (moderngl context backend, default
 egl) and SHADERGEN_GL_DEVICE (EGL device index); SHADERGEN_CL_PLATFORM (substring of the
@@ -145,7 +149,7 @@ def plan(m: dict, pack: Path, target: str, size) -> tuple[list[dict], dict]:
         r["size"] = scaled(size, field(r, "scale", f"resource {name}", (int, float)))
     variants = {(v.get("target"), v.get("file")): v
                 for v in field(m, "variants", "manifest", list) if isinstance(v, dict)}
-    jobs = []
+    jobs, ready = [], {n for n, r in resources.items() if r.get("external")}
     for p in field(frame, "passes", "frame", list):
         pid = field(p, "id", "a pass", str)
         programs = field(p, "programs", f"pass {pid}", dict)
@@ -162,6 +166,11 @@ def plan(m: dict, pack: Path, target: str, size) -> tuple[list[dict], dict]:
                "writes": field(p, "writes", f"pass {pid}", dict)}
         check_wiring(job, resources, target)
         (check_cl if target == "opencl" else check_gl)(job)
+        for name, res in job["reads"].items():
+            if res not in ready:
+                raise HostError(f"pass {pid} input '{name}' reads {res} before any pass "
+                                f"before it writes it (the manifest's pass order)")
+        ready.update(job["writes"].values())
         jobs.append(job)
     return jobs, resources
 
@@ -179,6 +188,10 @@ def check_wiring(job: dict, resources: dict, target: str) -> None:
         if res not in resources:
             raise HostError(f"pass {pid} input '{name}' reads {res}, which is no resource "
                             f"of the frame")
+        if tex[name].get("format") != resources[res]["format"]:
+            raise HostError(f"pass {pid} input '{name}' reads {res}, stored "
+                            f"{resources[res]['format']}, but {job['file']} declares "
+                            f"{tex[name].get('format')}")
     for name in tex:
         if name not in job["reads"]:
             raise HostError(f"{job['file']} binds texture '{name}' but pass {pid} reads "
@@ -213,7 +226,8 @@ def check_cl(job: dict) -> None:
     outs = {field(o, "index", f"{f} output '{o['name']}'", int) for o in it["outputs"]}
     seen = {"image2d_t": set(), "buffer": set()}
     args = field(it, "kernel_args", f"{f} interface", list)
-    for n, a in enumerate(sorted(args, key=lambda a: field(a, "index", f"{f} kernel arg", int))):
+    order = sorted(args, key=lambda a: field(a, "index", f"{f} kernel argument", int))
+    for n, a in enumerate(order):
         what = f"{f} kernel argument {a.get('name')!r}"
         if a["index"] != n:
             raise HostError(f"{f}: kernel argument indices are not 0..{len(args) - 1}")
@@ -283,9 +297,9 @@ def pattern(kind: str, fmt: str, size) -> np.ndarray:
     for c in range(4):
         val = 0.5
         for k in (1, 2):
-            a, b = 0.5 + 2.5 * _unit(kind, fmt, c, k, "a"), 0.5 + 2.5 * _unit(kind, fmt, c, k, "b")
-            val = val + 0.2 * np.sin(2 * math.pi * (a * u + b * v) + 2 * math.pi * _unit(
-                kind, fmt, c, k, "p"))
+            a, b, p = (_unit(kind, fmt, c, k, x) for x in "abp")
+            val = val + 0.2 * np.sin(2 * math.pi * ((0.5 + 2.5 * a) * u + (0.5 + 2.5 * b) * v
+                                                    + p))
         out[..., c] = val
     return out.astype(np.float32)
 
@@ -538,8 +552,8 @@ def cl_value(arg: dict, value, file: str):
 
 def render(host, jobs: list[dict], resources: dict, ext: dict):
     """Run every pass in order on what the passes before it stored; returns the raw
-    (as written, float32) values of every produced resource, and each pass's wall ms (its
-    run and readback, which waits for the device, plus storing its outputs)."""
+    (as written, float32) values of every produced resource, and per pass the wall ms of
+    its run with readback (which waits for the device) and of storing its outputs."""
     handles, raw, ms = {}, {}, []
     try:
         for name, a in ext.items():
@@ -548,11 +562,12 @@ def render(host, jobs: list[dict], resources: dict, ext: dict):
             t0 = time.perf_counter()
             inputs = {i: handles[r] for i, r in job["reads"].items()}
             out = host.run(job, inputs)
+            t1 = time.perf_counter()
             for o, r in job["writes"].items():
                 raw[r] = out[o]
                 handles[r] = host.upload(quantize(out[o], resources[r]["format"]),
                                          resources[r]["format"])
-            ms.append((job["id"], (time.perf_counter() - t0) * 1e3))
+            ms.append((job["id"], (t1 - t0) * 1e3, (time.perf_counter() - t1) * 1e3))
     finally:
         for h in handles.values():
             host.release(h)
@@ -580,7 +595,7 @@ def write_png(path: Path, rgb: np.ndarray) -> None:
     rows = np.concatenate([np.ones((h, 1), np.uint8), sub.reshape(h, w * 3)], axis=1)
     path.write_bytes(b"\x89PNG\r\n\x1a\n"
                      + chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 8, 2, 0, 0, 0))
-                     + chunk(b"IDAT", zlib.compress(rows.tobytes(), 9))
+                     + chunk(b"IDAT", zlib.compress(rows.tobytes(), 6))
                      + chunk(b"IEND", b""))
 
 
@@ -653,6 +668,7 @@ def main(argv=None) -> int:
     ap.add_argument("--externals")
     ap.add_argument("--dump-externals")
     ap.add_argument("--raw", action="store_true")
+    ap.add_argument("--dump-resources", help="every produced resource's raw values (.npz)")
     ap.add_argument("--exact-filtering", action="store_true")
     ap.add_argument("--repeat", type=int, default=1)
     ap.add_argument("--sheet", type=Path)
@@ -700,8 +716,10 @@ def run(args) -> int:
     print(f"render: {min(times):.1f} ms per frame (best of {len(times)}; {len(jobs)} passes, "
           f"{args.size[0]}x{args.size[1]}, {args.target})")
     if args.passes:
-        for pid, t in best:
-            print(f"  {t:9.1f} ms  {pid}")
+        print("  run+readback  store  pass")
+        for pid, run_ms, store_ms in best:
+            print(f"  {run_ms:9.1f} ms {store_ms:6.1f} ms  {pid}")
+        print(f"  {sum(t[1] for t in best):9.1f} ms {sum(t[2] for t in best):6.1f} ms  total")
     print(f"device: {host.device()}")
     write_outputs(args, outputs, raw, ext)
     return 0
@@ -718,6 +736,8 @@ def write_outputs(args, outputs, raw, ext) -> None:
             np.save(args.out / f"{name}.npy", raw[res])
     if args.dump_externals:
         np.savez_compressed(args.dump_externals, **ext)
+    if args.dump_resources:
+        np.savez_compressed(args.dump_resources, **raw)
     if args.sheet:
         write_png(args.sheet, contact_sheet(pictures))
 
