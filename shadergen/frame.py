@@ -18,7 +18,9 @@ scale does not match what writes it is a located error (exit 2).
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
+from fractions import Fraction
 
 from . import ir
 from .catalog import Technique, techniques
@@ -71,8 +73,18 @@ class Frame:
     def externals(self) -> list[Resource]:
         return [r for r in self.resources.values() if r.producer is None]
 
+    @property
+    def size_multiple(self) -> int:
+        """What the frame's width and height must be multiples of, so that every resource's
+        size is exactly its scale of them (the pyramid's 1/8 level: 8)."""
+        m = 1
+        for r in self.resources.values():
+            m = math.lcm(m, Fraction(r.scale).limit_denominator(1 << 16).denominator)
+        return m
+
     def to_json(self) -> dict:
-        return {"passes": [p.to_json() for p in self.passes],
+        return {"size_multiple": self.size_multiple,
+                "passes": [p.to_json() for p in self.passes],
                 "resources": [r.to_json() for r in self.resources.values()],
                 "outputs": [o.to_json() for o in self.outputs],
                 "culled": [{"pass": p, "why": w} for p, w in self.culled]}

@@ -157,6 +157,13 @@ def validate_frame(pack: Pack, size: tuple[int, int] | None = None,
                    code="E-no-frame")
     t0 = time.perf_counter()
     frame, size = pack.frame, tuple(size or pack.resolution)
+    m = frame.get("size_multiple", 1)
+    if size[0] % m or size[1] % m:
+        up = tuple(-(-x // m) * m for x in size)
+        raise fail(f"the frame of scene '{pack.scene}' runs at {size[0]}x{size[1]}, but its "
+                   f"resources are exact fractions of the frame's size only at multiples of "
+                   f"{m} (the smallest is 1/{m} of it)", hint=f"use --size {up[0]}x{up[1]}",
+                   code="E-size")
     entries, cat = _entries(pack), techniques()
     externals = external_inputs(frame, size, seed)
     ref_raw, ref_stored = run_chain(frame, entries, None, externals, size)

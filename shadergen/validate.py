@@ -168,8 +168,11 @@ def param_values(v: Variant) -> dict:
 
 
 def request_for(v: Variant, source: str, inputs: dict, size: tuple[int, int]) -> RunRequest:
+    # textures in declared order, whatever order `inputs` has (a manifest's sorted keys):
+    # runners bind them by position, as the sources declare them (layout(binding), argument)
     return RunRequest(
-        source=source, entry=v.entry, size=size, textures=inputs,
+        source=source, entry=v.entry, size=size,
+        textures={n: inputs[n] for n in v.technique.inputs},
         filters={n: i.filter for n, i in v.technique.inputs.items()},
         uniforms={uniform_name(p.name): (p.type, p.value) for p in v.uniforms},
         outputs=list(v.technique.outputs),

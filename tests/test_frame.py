@@ -217,3 +217,18 @@ def test_the_api_validates_a_frame_and_a_selection_drops_the_frame(tmp_path):
     built = api.build_scene(tmp_path / "chain.sg", output=tmp_path / "part", materials=["win"])
     assert "frame" not in json.loads((built.folder / "manifest.json").read_text())
     assert any("frame is not in the pack" in n for n in built.plan.notes)
+
+
+def test_a_pack_on_disk_validates_its_frame_and_sizes_must_fit_the_pyramid(tmp_path):
+    if not _targets():
+        pytest.skip("skipped: neither glsl nor opencl can start here")
+    (tmp_path / "chain.sg").write_text(CHAIN)
+    folder = api.build(tmp_path / "chain.sg", output=tmp_path / "pack")
+    manifest = json.loads((folder / "manifest.json").read_text())
+    assert manifest["frame"]["size_multiple"] == 8          # the pyramid's 1/8 level
+    # the manifest's reads come back in sorted order; binding follows the declaration
+    report = validate_frame(load_pack(folder), targets=_targets())
+    assert report.ok, json.dumps(report.to_json(), indent=1)[:2000]
+    with pytest.raises(ShadergenError) as e:
+        validate_frame(load_pack(folder), (60, 64), _targets())
+    assert e.value.exit_code == 2 and "--size 64x64" in str(e.value)

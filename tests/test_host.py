@@ -4,7 +4,6 @@ shadergen's own chained frame validation computes from the same externals; plant
 errors in the manifest make it fail."""
 from __future__ import annotations
 
-import copy
 import json
 import os
 import re
@@ -66,20 +65,6 @@ def runner_or_skip(pack, target):
         pytest.skip(f"{target}: {err}")
 
 
-def declared_order(pack, frame: dict, target: str) -> dict:
-    """The frame with every pass's `reads` in the program's declared texture order. The
-    manifest is written with sorted keys and shadergen's runners bind textures in the order
-    of the dict they get, so run_chain on a pack loaded from disk binds them alphabetically
-    (a bug of `validate PACK --frame`, reported); in declared order it is what the sources'
-    bindings say, and stays so once the runners bind by the interface."""
-    frame = copy.deepcopy(frame)
-    by_file = {e.variant.file: e for e in pack.entries if e.variant.target.name == target}
-    for p in frame["passes"]:
-        order = list(by_file[p["programs"][target]].variant.technique.inputs)
-        p["reads"] = {i: p["reads"][i] for i in order}
-    return frame
-
-
 def chain_bounds(pack, frame: dict, entries: dict, stored: dict, chain_stored: dict) -> dict:
     """Per resource: frame validation's chain bound with shadergen's chain in the place of
     the reference, tol(pass) + gain(pass) * (the largest difference between what the host
@@ -121,7 +106,7 @@ def baseline(work):
         assert r.returncode == 0, r.stderr
         with np.load(root / f"ext-{target}.npz") as f:
             ext = {k: f[k] for k in f.files}
-        frame, entries = declared_order(pack, pack.frame, target), fv._entries(pack)
+        frame, entries = pack.frame, fv._entries(pack)
         chain, chain_stored = fv.run_chain(frame, entries, target, ext, SIZE, runner)
         stored = stored_by_host(frame, ext, root / f"res-{target}.npz")
         done[target] = {"out": out, "dump": root / f"ext-{target}.npz", "ext": ext,
