@@ -42,6 +42,16 @@ def std140(members: list[tuple[str, str]]) -> tuple[list[dict], int]:
     return out, -(-offset // 16) * 16
 
 
+def uniform_block(t, members: list[tuple[str, str]]) -> dict:
+    """The std140 block of `members` ((name, GLSL type): uniforms(v)'s) for a target that
+    declares its uniforms as one block (Vulkan): members with offsets, size in bytes, and
+    whether it goes in push constants (size within target.toml `push_constant_bytes`; 0 or
+    absent: never). The entry templates get it as `uniform_block`; interface.py reads it."""
+    laid, size = std140(members)
+    return {"name": "SG_Params", "members": laid, "size": size,
+            "push_constant": size <= t.options.get("push_constant_bytes", 0)}
+
+
 def uniforms(v: Variant) -> list[tuple[str, str]]:
     """(name, GLSL type) of every run-time value the program takes, in the order the entry
     templates declare them: the technique's uniforms by name, then the image size."""

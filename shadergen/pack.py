@@ -10,7 +10,7 @@ import json
 from dataclasses import dataclass
 from pathlib import Path
 
-from . import __version__, ir
+from . import __version__, binaries, ir
 from .atomic import replace_folder, write_text
 from .catalog import techniques
 from .errors import fail
@@ -25,10 +25,23 @@ SCHEMA = 1
 class PackEntry:
     variant: Variant
     source: str
+    shipped_binary: bytes | None = None   # as read from a pack on disk (load_pack)
 
     @property
     def sha256(self) -> str:
         return hashlib.sha256(self.source.encode()).hexdigest()
+
+    @property
+    def binary(self) -> bytes | None:
+        """The compiled form shipped beside the source (target.toml [binary]; None for a
+        target without one): the file's bytes for a pack read from disk, else compiled from
+        the source (cached: shadergen.binaries). Raises BackendUnavailable (a tool is
+        missing) or CompileError."""
+        if self.shipped_binary is None and binaries.declared(self.variant.target):
+            v = self.variant
+            self.shipped_binary = binaries.compile_source(v.target, self.source, v.stage,
+                                                          v.entry)
+        return self.shipped_binary
 
 
 @dataclass
@@ -60,6 +73,8 @@ def _variant_json(e: PackEntry) -> dict:
                      for p in v.uniforms],
         "outputs": [o.to_json() for o in t.outputs.values()],
         "params": {k: p.to_json() for k, p in sorted(v.params.items())},
+        **({"binary": {"file": binaries.file_for(v), "sha256": hashlib.sha256(
+            e.binary).hexdigest()}} if binaries.declared(v.target) else {}),
     }
 
 
@@ -94,9 +109,28 @@ def write_pack(pack: Pack, dest: Path) -> Path:
             f = tmp / e.variant.file
             f.parent.mkdir(parents=True, exist_ok=True)
             f.write_text(e.source, encoding="utf-8", newline="\n")
+            if binaries.declared(e.variant.target):
+                (tmp / binaries.file_for(e.variant)).write_bytes(_built_binary(e))
         (tmp / "manifest.json").write_text(
             json.dumps(pack.manifest(), indent=2, sort_keys=True) + "\n", encoding="utf-8")
     return replace_folder(dest, fill)
+
+
+def _built_binary(e: PackEntry) -> bytes:
+    """e.binary for writing a pack: a missing tool is exit 3, a rejected source (generated,
+    so a shadergen bug) exit 70, each with the tool's words."""
+    from .errors import ExitCode
+    from .runners.base import BackendUnavailable, CompileError
+    v = e.variant
+    try:
+        return e.binary
+    except BackendUnavailable as err:
+        raise fail(f"cannot compile {v.file} for target {v.target.name}: {err}",
+                   v.span, exit_code=ExitCode.MISSING_BACKEND, code="E-binary-tool")
+    except CompileError as err:
+        raise fail(f"cannot compile {v.file} for target {v.target.name}: {err}", v.span,
+                   hint="this is a shadergen template bug; please report it",
+                   exit_code=ExitCode.INTERNAL, code="E-binary")
 
 
 def escape_make(path: str) -> str:
@@ -152,6 +186,14 @@ def _checked_params(mpath: Path, vj: dict, technique) -> dict[str, ir.ParamValue
     return out
 
 
+def _unhashed(vj: dict) -> dict:
+    """A variant's manifest entry without the hashes of its files (which may be edited)."""
+    out = {k: x for k, x in vj.items() if k != "sha256"}
+    if isinstance(out.get("binary"), dict):
+        out["binary"] = {k: x for k, x in out["binary"].items() if k != "sha256"}
+    return out
+
+
 def load_pack(folder: Path) -> Pack:
     """Read a pack from disk (sources as they are now, even if edited after the build).
     The manifest is checked against this shadergen: its version, the techniques' declared
@@ -196,13 +238,20 @@ def load_pack(folder: Path) -> Pack:
             src = path.read_text(encoding="utf-8")
         except OSError as e:
             raise fail(f"{mpath}: missing source {vj['file']}: {e.strerror}", code="E-pack")
-        entry = PackEntry(v, src)
+        shipped = None
+        if binaries.declared(v.target):
+            try:
+                shipped = (mpath.parent / binaries.file_for(v)).read_bytes()
+            except OSError as e:
+                raise fail(f"{mpath}: missing compiled {binaries.file_for(v)}: {e.strerror}",
+                           code="E-pack")
+        entry = PackEntry(v, src, shipped)
         # everything but the hash (sources may be edited on purpose) must be what this
         # shadergen would write for that variant: entry point, inputs, outputs, uniforms
-        expected = {k: x for k, x in _variant_json(entry).items() if k != "sha256"}
-        if {k: x for k, x in vj.items() if k != "sha256"} != expected:
-            diff = sorted(k for k in set(expected) | set(vj) - {"sha256"}
-                          if expected.get(k) != vj.get(k))
+        expected = _unhashed(_variant_json(entry))
+        if _unhashed(vj) != expected:
+            diff = sorted(k for k in set(expected) | set(_unhashed(vj))
+                          if expected.get(k) != _unhashed(vj).get(k))
             raise _pack_error(mpath, f"{vj['file']}: {', '.join(diff)} differ from what "
                                      f"this shadergen generates for {t.name}")
         if any(e.variant.file == v.file for e in entries):

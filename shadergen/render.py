@@ -11,6 +11,7 @@ import jinja2
 import jinja2.meta
 
 from . import __version__, ir
+from .bindings import SIZE_UNIFORM, glsl_type, uniform_block
 from .errors import ExitCode, fail
 from .plan import Variant, uniform_name
 from .resources import targets_root, technique_roots
@@ -129,12 +130,15 @@ def render_source(t: Target, body: str, entry: str, *, textures=(), uniforms=(),
     technique, the parity suite and the semantics tests go through (prelude, [rename],
     entry wrapper for `stage` (default: the target's), literal suffixes).
     `uniforms` is a list of (name, parameter type); `extras` what extra_bodies gives (only
-    an entry template that reads it uses it)."""
+    an entry template that reads it uses it); `uniform_block` (bindings.uniform_block) is
+    the std140 layout of the uniforms and sg_size, for a target declaring them as a block."""
     env, stage = _env(), stage or t.stage
     prelude = env.get_template(_rel(t.prelude_path)).render(stage=stage)
     src = env.get_template(_rel(t.entry_path_for(stage))).render(
         header=header, prelude=prelude, body=t.rename_calls(body.rstrip("\n")), entry=entry,
         functions=t.rename_calls(functions.strip("\n")), textures=list(textures),
         uniforms=[{"name": n, "decl_type": t.types[ty]} for n, ty in uniforms],
-        outputs=list(outputs), extras=list(extras))
+        outputs=list(outputs), extras=list(extras),
+        uniform_block=uniform_block(t, [(n, glsl_type(ty)) for n, ty in uniforms] +
+                                    [SIZE_UNIFORM]))
     return t.finish(src)

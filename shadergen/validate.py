@@ -167,8 +167,9 @@ def param_values(v: Variant) -> dict:
     return {k: p.value for k, p in v.params.items()}
 
 
-def request_for(v: Variant, source: str, inputs: dict, size: tuple[int, int]) -> RunRequest:
-    return RunRequest(
+def request_for(v: Variant, source: str, inputs: dict, size: tuple[int, int],
+                binary: bytes | None = None) -> RunRequest:
+    return RunRequest(binary=binary,
         source=source, entry=v.entry, size=size, textures=inputs,
         filters={n: i.filter for n, i in v.technique.inputs.items()},
         uniforms={uniform_name(p.name): (p.type, p.value) for p in v.uniforms},
@@ -183,7 +184,7 @@ def run_entry(e: PackEntry, inputs: dict, size: tuple[int, int],
               device: str | None = None) -> dict[str, np.ndarray]:
     """Execute one pack entry; raises BackendUnavailable / CompileError."""
     return get_runner(e.variant.target.runner, device).run(
-        request_for(e.variant, e.source, inputs, size))
+        request_for(e.variant, e.source, inputs, size, e.binary))
 
 
 def _tolerance(declared: float, budget: float | None) -> float:
@@ -202,10 +203,12 @@ def _run_backend(e: PackEntry, inputs, size, ref, device: str | None,
     t0 = time.perf_counter()
     linear = v.technique.filters_linearly
     try:
-        req = request_for(v, e.source, inputs, size)
+        req = request_for(v, e.source, inputs, size, e.binary)
         hardware = runner.run(req)
         exact = runner.run(replace(req, defines=[EXACT_FILTERING])) if linear else hardware
         bits = runner.subtexel_bits() if linear else None
+    except BackendUnavailable as err:   # the tool compiling what it ships is missing
+        return BackendResult(v.target.name, "skipped", str(err), file=v.file)
     except CompileError as err:
         return BackendResult(v.target.name, "error",
                              "compile failed:\n" + "\n".join(err.head()), runner.describe(),

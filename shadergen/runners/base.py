@@ -42,6 +42,9 @@ class RunRequest:
     options: list[str] = field(default_factory=list)       # compiler options of the target
     stage: str = ""      # "frag" | "comp" | "kernel"; "" = the runner tells from the source
     defines: list[str] = field(default_factory=list)       # preprocessor names to define
+    # the compiled form the pack ships beside `source` (target.toml [binary]: SPIR-V), which
+    # a runner of such a target executes; None: none shipped (the runner compiles `source`)
+    binary: bytes | None = None
 
 
 # Where the linear-filter probe samples: texel coordinate fractions strictly inside (0, 1),
