@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import hashlib
 import json
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 from . import __version__, binaries, ir
@@ -26,6 +26,7 @@ class PackEntry:
     variant: Variant
     source: str
     shipped_binary: bytes | None = None   # as read from a pack on disk (load_pack)
+    _compiled: bytes | None = field(default=None, repr=False, compare=False)
 
     @property
     def sha256(self) -> str:
@@ -35,13 +36,17 @@ class PackEntry:
     def binary(self) -> bytes | None:
         """The compiled form shipped beside the source (target.toml [binary]; None for a
         target without one): the file's bytes for a pack read from disk, else compiled from
-        the source (cached: shadergen.binaries). Raises BackendUnavailable (a tool is
-        missing) or CompileError."""
-        if self.shipped_binary is None and binaries.declared(self.variant.target):
+        the source. Raises BackendUnavailable (a tool is missing) or CompileError."""
+        if self.shipped_binary is not None:
+            return self.shipped_binary
+        return self.compiled()
+
+    def compiled(self) -> bytes | None:
+        """The source compiled as a build compiles it (cached: shadergen.binaries)."""
+        if self._compiled is None and binaries.declared(self.variant.target):
             v = self.variant
-            self.shipped_binary = binaries.compile_source(v.target, self.source, v.stage,
-                                                          v.entry)
-        return self.shipped_binary
+            self._compiled = binaries.compile_source(v.target, self.source, v.stage, v.entry)
+        return self._compiled
 
 
 @dataclass

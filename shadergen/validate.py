@@ -187,6 +187,23 @@ def run_entry(e: PackEntry, inputs: dict, size: tuple[int, int],
         request_for(e.variant, e.source, inputs, size, e.binary))
 
 
+def _stale(e: PackEntry) -> str:
+    """Why a compiled module read from a pack is not what its source compiles to ("" when it
+    is, or when it came from no pack): a host runs the module, so a source edited after the
+    build must not pass validation through a module that no longer matches it (checked where
+    the compiler is installed). Raises CompileError where the source does not compile."""
+    if e.shipped_binary is None:
+        return ""
+    try:
+        if e.compiled() == e.shipped_binary:
+            return ""
+    except BackendUnavailable:   # no compiler here: the module runs as shipped, unchecked
+        return ""
+    from .binaries import file_for
+    return (f"{file_for(e.variant)} is not the compile of {e.variant.file} (edited after "
+            f"the build?): rebuild the pack")
+
+
 def _tolerance(declared: float, budget: float | None) -> float:
     """The bound a result must meet: the technique's tolerance, tightened to the scene's
     error budget where the scene sets one (`error_budget = ...`, docs/dsl.md)."""
@@ -204,6 +221,9 @@ def _run_backend(e: PackEntry, inputs, size, ref, device: str | None,
     linear = v.technique.filters_linearly
     try:
         req = request_for(v, e.source, inputs, size, e.binary)
+        stale = _stale(e)
+        if stale:
+            return BackendResult(v.target.name, "error", stale, runner.describe(), file=v.file)
         hardware = runner.run(req)
         exact = runner.run(replace(req, defines=[EXACT_FILTERING])) if linear else hardware
         bits = runner.subtexel_bits() if linear else None

@@ -58,8 +58,9 @@ def test_build_writes_a_deterministic_pack_with_manifest(tmp_path):
     assert "showcase/manifest.json" in files
     assert "showcase/face/specular.frag" in files and "showcase/face/specular.cl" in files
     for f in files:                     # byte-identical, and no absolute paths leak in
-        assert (a / f).read_bytes() == (b / f).read_bytes()
-        assert str(tmp_path) not in (a / f).read_text() and str(ROOT) not in (a / f).read_text()
+        data = (a / f).read_bytes()     # (compiled modules too: the .spv files are binary)
+        assert data == (b / f).read_bytes()
+        assert str(tmp_path).encode() not in data and str(ROOT).encode() not in data
     m = json.loads((a / "showcase/manifest.json").read_text())
     assert m["scene"] == "showcase" and {"glsl", "opencl"} <= set(m["targets"])
     assert m["targets"] == sorted(m["targets"])

@@ -3,6 +3,8 @@ compute entry point validates against its reference, and agrees with the fragmen
 every target that has a compute stage (targets/<t>/target.toml [entries])."""
 from __future__ import annotations
 
+import dataclasses
+
 import pytest
 
 from shadergen.testing import runner_for
@@ -39,7 +41,10 @@ def test_compute_pass_validates_and_matches_the_fragment_pass(technique, target)
                         uniforms=[(uniform_name(u.name), u.type) for u in v.uniforms],
                         outputs=list(v.technique.outputs), functions=functions, stage="comp")
     assert compute_local_size(src) is not None
-    comp = validate_pack(Pack("compute", SIZE, [PackEntry(v, src)]), SIZE)
+    # the entry says it is a compute pass (a target shipping compiled modules compiles it
+    # for the variant's stage)
+    vc = dataclasses.replace(v, technique=dataclasses.replace(v.technique, stage="comp"))
+    comp = validate_pack(Pack("compute", SIZE, [PackEntry(vc, src)]), SIZE)
     assert comp.ok, comp.failures
     frag = validate_pack(Pack("fragment", SIZE, [PackEntry(v, render_variant(v))]), SIZE)
     a, b = comp.cases[0].backends[0], frag.cases[0].backends[0]

@@ -77,7 +77,7 @@ def test_only_the_requested_backend_runs(both):
 @pytest.mark.parametrize("args,message", [
     (["--backend", "metal"], "has no metal variants"),
     (["--device", "opencl"], "expected TARGET=SPEC"),
-    (["--device", "vulkan=0"], "unknown target 'vulkan'"),
+    (["--device", "metal=0"], "unknown target 'metal'"),
     (["--size", "12"], "expected WIDTHxHEIGHT"),
 ])
 def test_usage_mistakes_exit_2_without_a_traceback(args, message):

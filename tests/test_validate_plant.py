@@ -12,6 +12,7 @@ import re
 import pytest
 from click.testing import CliRunner
 
+from shadergen import binaries
 from shadergen.testing import require_runner
 from shadergen.catalog import techniques
 from shadergen.cli import main
@@ -56,14 +57,16 @@ def perturb(source: str, m: re.Match) -> str:
 
 
 def plant_nan(entry: PackEntry) -> str:
-    """Every output multiplied by a quiet NaN right before it is stored."""
+    """Every output multiplied by a quiet NaN, plus the NaN, right before it is stored: a
+    compiler may fold x * NaN to 0 where x is a constant 0 (Vulkan lets it assume no NaN
+    arises, and lavapipe does), not the sum."""
     nan = "as_float(0x7fc00000u)" if entry.variant.target.language.startswith("OpenCL") \
         else "uintBitsToFloat(0x7fc00000u)"
     lines = entry.source.splitlines(keepends=True)
     for o in entry.variant.technique.outputs:
         last = max(i for i, line in enumerate(lines) if f"sg_out_{o}" in line)
         indent = re.match(r"\s*", lines[last]).group(0)
-        lines.insert(last, f"{indent}sg_out_{o} = sg_out_{o} * {nan};\n")
+        lines.insert(last, f"{indent}sg_out_{o} = sg_out_{o} * {nan} + {nan};\n")
     return "".join(lines)
 
 
@@ -95,6 +98,8 @@ def test_a_wrong_constant_in_one_backend_fails_validation(tmp_path, technique, t
     dest = write_pack(Pack("plant", SIZE, [clean]), tmp_path / "plant")
     assert CliRunner().invoke(main, ["validate", str(dest)]).exit_code == 0
     (dest / clean.variant.file).write_text(planted.source, encoding="utf-8")
+    if binaries.declared(clean.variant.target):     # and its module compiled again, as a
+        (dest / binaries.file_for(clean.variant)).write_bytes(planted.compiled())  # build would
     r = CliRunner().invoke(main, ["validate", str(dest)])
     assert r.exit_code == 1, r.output
     assert any(f" {target} " in line and "FAIL" in line for line in r.output.splitlines())

@@ -43,7 +43,10 @@ def _accepted(t, words: list[str]) -> list[str]:
         out = subprocess.run([glslang(), *t.options["glslang"]["frag"], *files],
                              capture_output=True, text=True).stdout
     parts = re.split(r"^(\S+\.frag)$", out, flags=re.M)
-    failed = {name for name, log in zip(parts[1::2], parts[2::2]) if "ERROR" in log}
+    # a file's own errors; producing SPIR-V (vulkan) links the files, and the link error
+    # ("multiple entry points") says nothing about a word
+    failed = {name for name, log in zip(parts[1::2], parts[2::2])
+              if re.search(r"^ERROR: (?!Linking)", log, re.M)}
     return [w for w, f in zip(words, files) if f not in failed]
 
 

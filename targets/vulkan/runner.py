@@ -405,11 +405,14 @@ class VulkanRunner(Runner):
         entry = info["entry"]
         module = self._module(code, free)
         if compute:
+            # held in a name: copied into the create info by value, the struct's own
+            # reference is what keeps its pName string alive (cffi frees it with the struct)
+            shader = vk.VkPipelineShaderStageCreateInfo(
+                sType=vk.VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO,
+                stage=stage_bit, module=module, pName=entry)
             pipe = vk.vkCreateComputePipelines(dev, None, 1, [vk.VkComputePipelineCreateInfo(
-                sType=vk.VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO,
-                stage=vk.VkPipelineShaderStageCreateInfo(
-                    sType=vk.VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO,
-                    stage=stage_bit, module=module, pName=entry), layout=layout)], None)[0]
+                sType=vk.VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO, stage=shader,
+                layout=layout)], None)[0]
             bind_point = vk.VK_PIPELINE_BIND_POINT_COMPUTE
         else:
             pipe, render_pass, fb = self._graphics(req, info, module, layout, targets, free)
