@@ -106,8 +106,9 @@ class VulkanRunner(Runner):
                  vk.vkGetPhysicalDeviceProperties(d).deviceName.lower()]
         if not found or (index or 0) >= len(found):
             listed = ", ".join(vk.vkGetPhysicalDeviceProperties(d).deviceName for d in devices)
-            raise BackendUnavailable(f"no Vulkan device {device or index or ''} (devices: "
-                                     f"{listed or 'none'}; apt install mesa-vulkan-drivers)")
+            raise BackendUnavailable(
+                f"no Vulkan device {device or index or ''} (devices: {listed})" if listed else
+                "no Vulkan device (apt install mesa-vulkan-drivers)")
         self.physical = found[index or 0]
         self.props = vk.vkGetPhysicalDeviceProperties(self.physical)
         if self.props.apiVersion < vk.VK_MAKE_VERSION(1, 1, 0):
@@ -146,8 +147,7 @@ class VulkanRunner(Runner):
 
     def describe(self) -> str:
         v = self.props.apiVersion
-        return (f"{self.props.deviceName} / Vulkan {v >> 22}.{(v >> 12) & 1023}.{v & 4095} "
-                f"(the pack's SPIR-V)")
+        return f"{self.props.deviceName} / Vulkan {v >> 22}.{(v >> 12) & 1023}.{v & 4095}"
 
     # ---- resources ----------------------------------------------------------------------
     def _sampler(self, flt: str):
