@@ -49,6 +49,13 @@ def file_for(v) -> str | None:
     return f"{v.material}/{v.slot}.{d['ext']}" if d else None
 
 
+def support_file(t, path: str) -> str | None:
+    """The pack path of the compiled form of a support file of target t (its full-screen
+    vertex program: `sg_fullscreen.vk.vert` -> `sg_fullscreen.spv`), or None."""
+    d = declared(t)
+    return f"{path.split('.', 1)[0]}.{d['ext']}" if d else None
+
+
 @functools.cache
 def _tool(name: str, install: str) -> str:
     path = shutil.which(name)

@@ -11,6 +11,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from . import __version__, binaries, ir
+from .bindings import interface
 from .atomic import replace_folder, write_text
 from .catalog import techniques
 from .errors import fail
@@ -18,7 +19,24 @@ from .plan import Plan, Variant, uniform_name
 from .render import render_variant
 from .target import targets
 
-SCHEMA = 1
+SCHEMA = 2          # 2: interface, pipeline, conventions, frame, support files
+
+# What every program of every pack assumes; validation runs under the same (docs/pack.md).
+CONVENTIONS = {
+    "pixel_origin": "row 0 of every image, its first row in memory, is pixel y = 0 "
+                    "(gl_FragCoord.y = 0.5) on GL and Vulkan alike: upload and read back "
+                    "unflipped; only presentation differs (GL shows row 0 at the bottom, "
+                    "Vulkan at the top)",
+    "texel_centres": "pixel (x, y) is at (x + 0.5, y + 0.5); uv = (pixel + 0.5) / sg_size",
+    "address": "clamp_to_edge for every texture, nearest or linear as each input declares",
+    "output_clear": [0.0, 0.0, 0.0, 0.0],
+    "sg_size": "the program's output size in pixels (ivec2 / int2): set it on every program",
+    "formats": "float32 | float16 | unorm8: how a resource is stored (RGBA); a program reads "
+               "and writes float values, the host stores them in the declared format",
+}
+# A screen pass is one full-screen draw, no blending, depth or culling.
+SCREEN_PIPELINE = {"blend": "none", "depth_test": False, "depth_write": False,
+                   "cull": "none", "topology": "triangles", "vertices": 3}
 
 
 @dataclass
@@ -56,15 +74,43 @@ class Pack:
     entries: list[PackEntry]
     source_file: str = ""
     error_budget: float | None = None    # the scene's, tightening every tolerance
+    frame: dict | None = None            # frame.Frame.to_json() with each pass's programs
+
+    @property
+    def support(self) -> dict[str, str]:
+        """Files every program of a target shares (the full-screen vertex program), by path."""
+        return dict(v for v in (e.variant.target.vertex_program for e in self.entries) if v)
+
+    def _compiled_support(self) -> list:
+        """(target, path of the compiled form, vertex source) for each target of the pack
+        that ships compiled forms ([binary]) and has a full-screen vertex program."""
+        found = {e.variant.target.name: e.variant.target for e in self.entries}
+        return [(t, binaries.support_file(t, t.vertex_program[0]), t.vertex_program[1])
+                for _, t in sorted(found.items())
+                if binaries.declared(t) and t.vertex_program]
+
+    def support_binary_files(self) -> list[str]:
+        return [path for _, path, _ in self._compiled_support()]
+
+    def support_binaries(self) -> dict[str, bytes]:
+        """The compiled forms of the support files, by path: the vertex program's SPIR-V
+        beside its source. Raises as PackEntry.binary."""
+        return {path: binaries.compile_source(t, text, "vert")
+                for t, path, text in self._compiled_support()}
 
     def manifest(self) -> dict:
-        return {
+        m = {
             "schema": SCHEMA, "generator": f"shadergen {__version__}",
             "scene": self.scene, "source": self.source_file,
             "resolution": list(self.resolution), "error_budget": self.error_budget,
             "targets": sorted({e.variant.target.name for e in self.entries}),
+            "conventions": CONVENTIONS,
+            "support": sorted(self.support) + sorted(self.support_binary_files()),
             "variants": [_variant_json(e) for e in self.entries],
         }
+        if self.frame is not None:
+            m["frame"] = self.frame
+        return m
 
 
 def _variant_json(e: PackEntry) -> dict:
@@ -80,13 +126,28 @@ def _variant_json(e: PackEntry) -> dict:
         "params": {k: p.to_json() for k, p in sorted(v.params.items())},
         **({"binary": {"file": binaries.file_for(v), "sha256": hashlib.sha256(
             e.binary).hexdigest()}} if binaries.declared(v.target) else {}),
+        "interface": interface(v),
+        "pipeline": SCREEN_PIPELINE if v.stage == "frag" else None,
     }
+
+
+def _frame_json(plan: Plan) -> dict | None:
+    """The plan's frame graph, each pass naming its program per target."""
+    if plan.frame is None:
+        return None
+    files = {(v.material, v.slot, v.target.name): v.file for v in plan.variants}
+    out = plan.frame.to_json()
+    for p in out["passes"]:
+        p["programs"] = {t: files[(p["material"], p["slot"], t)] for t in plan.targets
+                         if (p["material"], p["slot"], t) in files}
+    return out
 
 
 def build_pack(plan: Plan) -> Pack:
     return Pack(plan.scene.name, plan.scene.resolution,
                 [PackEntry(v, render_variant(v)) for v in plan.variants],
-                Path(plan.scene.file).name, plan.scene.settings.get("error_budget"))
+                Path(plan.scene.file).name, plan.scene.settings.get("error_budget"),
+                _frame_json(plan))
 
 
 def is_pack(folder: Path) -> bool:
@@ -115,25 +176,31 @@ def write_pack(pack: Pack, dest: Path) -> Path:
             f.parent.mkdir(parents=True, exist_ok=True)
             f.write_text(e.source, encoding="utf-8", newline="\n")
             if binaries.declared(e.variant.target):
-                (tmp / binaries.file_for(e.variant)).write_bytes(_built_binary(e))
+                v = e.variant
+                (tmp / binaries.file_for(v)).write_bytes(
+                    _built(lambda: e.binary, f"{v.file} for target {v.target.name}", v.span))
+        for path, text in pack.support.items():
+            (tmp / path).write_text(text, encoding="utf-8", newline="\n")
+        for path, data in _built(pack.support_binaries, "the full-screen vertex program",
+                                 None).items():
+            (tmp / path).write_bytes(data)
         (tmp / "manifest.json").write_text(
             json.dumps(pack.manifest(), indent=2, sort_keys=True) + "\n", encoding="utf-8")
     return replace_folder(dest, fill)
 
 
-def _built_binary(e: PackEntry) -> bytes:
-    """e.binary for writing a pack: a missing tool is exit 3, a rejected source (generated,
+def _built(compile_, what: str, span):
+    """compile_() for writing a pack: a missing tool is exit 3, a rejected source (generated,
     so a shadergen bug) exit 70, each with the tool's words."""
     from .errors import ExitCode
     from .runners.base import BackendUnavailable, CompileError
-    v = e.variant
     try:
-        return e.binary
+        return compile_()
     except BackendUnavailable as err:
-        raise fail(f"cannot compile {v.file} for target {v.target.name}: {err}",
-                   v.span, exit_code=ExitCode.MISSING_BACKEND, code="E-binary-tool")
+        raise fail(f"cannot compile {what}: {err}", span,
+                   exit_code=ExitCode.MISSING_BACKEND, code="E-binary-tool")
     except CompileError as err:
-        raise fail(f"cannot compile {v.file} for target {v.target.name}: {err}", v.span,
+        raise fail(f"cannot compile {what}: {err}", span,
                    hint="this is a shadergen template bug; please report it",
                    exit_code=ExitCode.INTERNAL, code="E-binary")
 
@@ -262,4 +329,7 @@ def load_pack(folder: Path) -> Pack:
         if any(e.variant.file == v.file for e in entries):
             raise _pack_error(mpath, f"{vj['file']} is listed twice")
         entries.append(entry)
-    return Pack(m["scene"], tuple(res), entries, m.get("source", ""), budget)
+    frame = m.get("frame")
+    if frame is not None and not isinstance(frame, dict):
+        raise _pack_error(mpath, "frame is not an object")
+    return Pack(m["scene"], tuple(res), entries, m.get("source", ""), budget, frame)

@@ -17,8 +17,8 @@ the pack's `.spv` files, nothing else:
   uniform buffer at the binding after the inputs.
 - Fragment pass: output i at location i, an R32G32B32A32_SFLOAT colour attachment cleared to
   0 (a discarded pixel reads 0), no blending; drawn as one full-screen triangle of three
-  vertices from gl_VertexIndex, no vertex buffer (targets/vulkan/fullscreen.vert), viewport
-  and scissor the whole image.
+  vertices from gl_VertexIndex, no vertex buffer (the pack's sg_fullscreen.vk.vert and its
+  sg_fullscreen.spv, entry point main), viewport and scissor the whole image.
 - Compute pass: output i is an rgba32f storage image (GENERAL layout, cleared to 0 by the
   host) at the binding after the inputs and the uniform buffer; 8x8 work groups, dispatched
   ceil(sg_size / local_size); invocations past the image store nothing.
@@ -30,11 +30,10 @@ the pack's `.spv` files, nothing else:
 """
 from __future__ import annotations
 
-from shadergen import bindings
+from shadergen import binaries, bindings
 from shadergen.targets.glsl.interface import COMPUTE_LOCAL_SIZE
 
 SET = 0
-DRAW = {"vertex_program": "fullscreen.vert", "topology": "triangle_list", "vertices": 3}
 
 
 def complete(v, common: dict) -> dict:
@@ -63,5 +62,8 @@ def complete(v, common: dict) -> dict:
     else:
         out["outputs"] = [{**o, "location": o["index"], "format": "rgba32f"}
                           for o in common["outputs"]]
-        out["draw"] = dict(DRAW)
+        path = v.target.vertex_program[0]     # the pack's sg_fullscreen.vk.vert and .spv
+        out["draw"] = {"vertex_program": path,
+                       "vertex_binary": binaries.support_file(v.target, path),
+                       "topology": "triangles", "vertices": 3}
     return out

@@ -26,8 +26,6 @@ the manifest (interface.py) to the same declarations.
 from __future__ import annotations
 
 import struct
-from pathlib import Path
-
 import numpy as np
 
 from shadergen.runners.base import (PROBE_N, BackendUnavailable, CompileError, Runner,
@@ -497,9 +495,9 @@ class VulkanRunner(Runner):
             attachmentCount=len(targets), pAttachments=[v for _, _, v in targets],
             width=w, height=h, layers=1), None)
         free.append(lambda: vk.vkDestroyFramebuffer(dev, fb, None))
-        if self._vertex is None:
-            self._vertex = _compile((Path(__file__).parent / "fullscreen.vert").read_text(
-                encoding="utf-8"), "vert", "main")
+        if self._vertex is None:       # the pack's vertex program (target.toml [vertex])
+            from shadergen.target import targets as declared
+            self._vertex = _compile(declared()[TARGET].vertex_program[1], "vert", "main")
         vertex = self._module(self._vertex, free)
         stages = [vk.VkPipelineShaderStageCreateInfo(
             sType=vk.VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO,
