@@ -111,7 +111,7 @@ def _run_reference(entry: PackEntry, inputs: dict) -> dict[str, np.ndarray]:
 
 
 def _run_backend(runner, entry: PackEntry, inputs: dict, size) -> dict[str, np.ndarray]:
-    req = request_for(entry.variant, entry.source, inputs, size)
+    req = request_for(entry.variant, entry.source, inputs, size, entry.binary)
     if entry.variant.technique.filters_linearly:
         req = replace(req, defines=[EXACT_FILTERING])
     return runner.run(req)

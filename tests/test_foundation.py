@@ -118,7 +118,8 @@ def test_an_unavailable_backend_is_reported_skipped_never_passed():
 
 
 def test_nothing_runnable_is_exit_3_not_a_pass():
-    env = {"SHADERGEN_CL_PLATFORM": "no-such-platform", "SHADERGEN_GL_BACKEND": "no-such-gl"}
+    env = {"SHADERGEN_CL_PLATFORM": "no-such-platform", "SHADERGEN_GL_BACKEND": "no-such-gl",
+           "SHADERGEN_VK_DEVICE": "99"}
     r = shadergen_proc("validate", SKIN, env=env)
     assert r.returncode == 3
     assert "nothing was validated" in r.stderr

@@ -39,7 +39,7 @@ def test_json_describes_every_program_with_its_bindings(packs):
     manifest = json.loads((packs["skin"] / "manifest.json").read_text())
     assert list(info) == sorted(info)            # stable keys, sorted
     assert info["scene"] == "skin" and info["resolution"] == [128, 128]
-    assert info["targets"] == ["glsl", "glsl_es", "opencl"]
+    assert info["targets"] == ["glsl", "glsl_es", "opencl", "vulkan"]
     assert [p["file"] for p in info["programs"]] == [v["file"] for v in manifest["variants"]]
     by_target = {p["target"]: p for p in info["programs"]}
     assert by_target["glsl"]["stage"] == "frag" and by_target["opencl"]["stage"] == "kernel"

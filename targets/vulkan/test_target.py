@@ -21,6 +21,8 @@ from shadergen.target import targets
 from shadergen.testing import EXAMPLES, require_runner, runner_for
 
 SHOWCASE = str(EXAMPLES / "showcase.sg")
+SKIN = str(EXAMPLES / "skin.sg")            # one vulkan program: the subprocess tests
+SKIN_EXTRA = str(EXAMPLES / "skin_extra.sg")  # nine
 
 
 def cli(*args):
@@ -69,8 +71,9 @@ def test_every_spv_of_the_showcase_pack_passes_spirv_val(showcase_pack):
     m = json.loads((showcase_pack / "manifest.json").read_text())
     variants = [v for v in m["variants"] if v["target"] == "vulkan"]
     assert variants and {v["technique"] for v in variants} >= {"skin_oily_blinn_phong"}
-    spv = sorted(showcase_pack.rglob("*.spv"))
-    assert len(spv) == len(variants)
+    spv = sorted(showcase_pack.rglob("*.spv"))     # one a program, and the vertex program's
+    assert len(spv) == len(variants) + 1 and (showcase_pack / "sg_fullscreen.spv") in spv
+    assert "sg_fullscreen.spv" in m["support"] and "sg_fullscreen.vk.vert" in m["support"]
     for v in variants:
         b = v["binary"]
         assert v["file"].endswith(".vk.frag") and b["file"] == v["file"][:-len("vk.frag")] + "spv"
@@ -79,6 +82,9 @@ def test_every_spv_of_the_showcase_pack_passes_spirv_val(showcase_pack):
         r = subprocess.run([val, "--target-env", "vulkan1.1", str(showcase_pack / b["file"])],
                            capture_output=True, text=True)
         assert r.returncode == 0, (b["file"], r.stdout + r.stderr)
+    r = subprocess.run([val, "--target-env", "vulkan1.1", str(showcase_pack / "sg_fullscreen.spv")],
+                       capture_output=True, text=True)
+    assert r.returncode == 0, r.stdout + r.stderr
 
 
 def test_a_pack_on_disk_runs_its_own_spv(showcase_pack, tmp_path):
@@ -117,7 +123,7 @@ def test_a_rebuild_runs_no_compiler(tmp_path, monkeypatch):
     builds = []
     for out in ("a", "b"):
         calls.clear()
-        r = cli("build", SHOWCASE, "--target", "vulkan", "--out", tmp_path / out, "-q")
+        r = cli("build", SKIN_EXTRA, "--target", "vulkan", "--out", tmp_path / out, "-q")
         assert r.exit_code == 0, r.output
         builds.append(list(calls))
     first = builds[0].count("glslangValidator")
@@ -170,7 +176,7 @@ def test_no_vulkan_driver_is_skipped_with_the_reason_and_exit_3_when_required(tm
     need("glslangValidator")
     env = {"VK_ICD_FILENAMES": str(tmp_path / "none.json"),
            "VK_DRIVER_FILES": str(tmp_path / "none.json")}
-    args = ["validate", SHOWCASE, "--target", "vulkan", "--technique", "edge_aa"]
+    args = ["validate", SKIN, "--target", "vulkan"]
     r = _cli_in_subprocess(args, env)
     assert "skipped: vulkan: no Vulkan driver" in r.stderr, r.stderr
     assert r.returncode == 3            # nothing else ran
@@ -186,10 +192,9 @@ def test_no_glslang_skips_vulkan_validation_and_fails_its_build(tmp_path):
     bare.mkdir()
     os.symlink(sys.executable, bare / "python")
     env = {"PATH": str(bare)}
-    r = _cli_in_subprocess(["validate", SHOWCASE, "--target", "vulkan", "--technique",
-                            "edge_aa", "--require-backends"], env)
+    r = _cli_in_subprocess(["validate", SKIN, "--target", "vulkan", "--require-backends"], env)
     assert "skipped: vulkan: glslangValidator is not installed (apt install glslang-tools)" \
         in r.stderr and r.returncode == 3, r.stderr
-    r = _cli_in_subprocess(["build", SHOWCASE, "--target", "vulkan", "--out",
-                            str(tmp_path / "o")], env)
+    r = _cli_in_subprocess(["build", SKIN, "--target", "vulkan", "--out", str(tmp_path / "o")],
+                           env)
     assert r.returncode == 3 and "glslangValidator is not installed" in r.stderr, r.stderr

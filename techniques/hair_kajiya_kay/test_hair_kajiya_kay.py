@@ -13,7 +13,7 @@ from shadergen import api
 from shadergen.target import targets
 from shadergen.techniques._testing.hair_strands import W, H, flat
 
-BACKENDS = ["glsl", "glsl_es", "opencl"]       # the example scene's targets
+BACKENDS = ["glsl", "glsl_es", "opencl", "vulkan"]       # the example scene's targets
 ANG = np.linspace(-np.pi, np.pi, W)
 
 
@@ -24,7 +24,7 @@ def test_the_example_scene_validates_on_every_backend():
     assert report.ok, report.failures
     assert sorted({c.technique for c in report.cases}) == [
         "hair_kajiya_kay", "hair_smart_blur", "hair_ward", "hair_ward_pass", "screen_door"]
-    assert report.ran == 3 * 6
+    assert report.ran == len(BACKENDS) * 6
 
 
 def _tangents(ang):

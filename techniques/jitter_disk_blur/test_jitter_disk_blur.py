@@ -19,7 +19,7 @@ from shadergen.testing import EXAMPLES, require_runner
 # Every technique of the section (docs sections.toml: its categories) is in the example.
 SECTION = next(s for s in sections() if s["slug"] == "jitter_shadows")
 TECHNIQUES = sorted(n for n, t in techniques().items() if t.category in SECTION["categories"])
-BACKENDS = ["glsl", "opencl"]          # the example scene's targets
+BACKENDS = ["glsl", "opencl", "vulkan"]          # the example scene's targets
 SIZE = (96, 64)            # not square: a swapped x/y shows up
 
 
@@ -35,7 +35,7 @@ def test_the_example_scene_validates_on_both_backends():
     report = api.validate_file(EXAMPLES / "jitter_shadows.sg")
     assert report.ok, report.failures
     assert sorted({c.technique for c in report.cases}) == sorted(TECHNIQUES)
-    assert report.ran == 2 * len(report.cases) and all(
+    assert report.ran == len(BACKENDS) * len(report.cases) and all(
         b.status == "ok" for c in report.cases for b in c.backends)
 
 

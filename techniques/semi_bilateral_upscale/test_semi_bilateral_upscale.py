@@ -10,7 +10,7 @@ from shadergen.target import targets
 from shadergen.techniques.semi_bilateral_upscale.reference import bilinear_upscale
 from shadergen.testing import assert_example_validates, rgba, ROOT, run_on
 
-EXAMPLE_TARGETS = ("glsl", "opencl")      # examples/semi_transparent.sg's `targets`
+EXAMPLE_TARGETS = ("glsl", "opencl", "vulkan")      # examples/semi_transparent.sg's `targets`
 
 
 @pytest.mark.parametrize("backend", EXAMPLE_TARGETS)

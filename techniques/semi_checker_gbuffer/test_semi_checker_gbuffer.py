@@ -11,7 +11,7 @@ from shadergen.target import targets
 from shadergen.techniques._testing.semi_sheets import full_coverage
 from shadergen.testing import assert_example_validates, example_report, run_on
 
-EXAMPLE_TARGETS = ("glsl", "opencl")      # examples/semi_transparent.sg's `targets`
+EXAMPLE_TARGETS = ("glsl", "opencl", "vulkan")      # examples/semi_transparent.sg's `targets`
 SEMI = ("semi_checker_gbuffer", "semi_checker_light", "semi_checker_resolve",
         "semi_layers_gbuffer", "semi_layers_resolve", "semi_bilateral_upscale")
 

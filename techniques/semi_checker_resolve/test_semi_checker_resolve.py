@@ -9,7 +9,7 @@ from shadergen import api
 from shadergen.target import targets
 from shadergen.testing import assert_example_validates, rgba, run_on
 
-EXAMPLE_TARGETS = ("glsl", "opencl")      # examples/semi_transparent.sg's `targets`
+EXAMPLE_TARGETS = ("glsl", "opencl", "vulkan")      # examples/semi_transparent.sg's `targets`
 
 
 @pytest.mark.parametrize("backend", EXAMPLE_TARGETS)

@@ -11,7 +11,7 @@ from shadergen.catalog import techniques
 from shadergen.target import targets
 from shadergen.testing import assert_example_validates, rgba, run_on
 
-EXAMPLE_TARGETS = ("glsl", "opencl")      # examples/semi_transparent.sg's `targets`
+EXAMPLE_TARGETS = ("glsl", "opencl", "vulkan")      # examples/semi_transparent.sg's `targets`
 # The talk's quality ratios per 2x2 quad (slide 34), in quarters, layer 0 = the solid.
 RATIOS = {0: (3, 1), 1: (2, 2), 2: (2, 1, 1), 3: (1, 1, 1, 1)}
 
