@@ -169,8 +169,8 @@ def param_values(v: Variant) -> dict:
 
 def request_for(v: Variant, source: str, inputs: dict, size: tuple[int, int],
                 binary: bytes | None = None) -> RunRequest:
-    return RunRequest(binary=binary,
-        source=source, entry=v.entry, size=size, textures=inputs,
+    return RunRequest(
+        source=source, entry=v.entry, size=size, textures=inputs, binary=binary,
         filters={n: i.filter for n, i in v.technique.inputs.items()},
         uniforms={uniform_name(p.name): (p.type, p.value) for p in v.uniforms},
         outputs=list(v.technique.outputs),
