@@ -58,8 +58,9 @@ def test_build_writes_a_deterministic_pack_with_manifest(tmp_path):
     assert "showcase/manifest.json" in files
     assert "showcase/face/specular.frag" in files and "showcase/face/specular.cl" in files
     for f in files:                     # byte-identical, and no absolute paths leak in
-        assert (a / f).read_bytes() == (b / f).read_bytes()
-        assert str(tmp_path) not in (a / f).read_text() and str(ROOT) not in (a / f).read_text()
+        data = (a / f).read_bytes()     # (compiled modules too: the .spv files are binary)
+        assert data == (b / f).read_bytes()
+        assert str(tmp_path).encode() not in data and str(ROOT).encode() not in data
     m = json.loads((a / "showcase/manifest.json").read_text())
     assert m["scene"] == "showcase" and {"glsl", "opencl"} <= set(m["targets"])
     assert m["targets"] == sorted(m["targets"])
@@ -117,7 +118,8 @@ def test_an_unavailable_backend_is_reported_skipped_never_passed():
 
 
 def test_nothing_runnable_is_exit_3_not_a_pass():
-    env = {"SHADERGEN_CL_PLATFORM": "no-such-platform", "SHADERGEN_GL_BACKEND": "no-such-gl"}
+    env = {"SHADERGEN_CL_PLATFORM": "no-such-platform", "SHADERGEN_GL_BACKEND": "no-such-gl",
+           "SHADERGEN_VK_DEVICE": "99"}
     r = shadergen_proc("validate", SKIN, env=env)
     assert r.returncode == 3
     assert "nothing was validated" in r.stderr
