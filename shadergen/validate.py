@@ -163,6 +163,13 @@ def _why(m: Metrics) -> str:
     return f"max_abs {m.max_abs:.3g} > {m.tolerance:.3g} on {m.over:.1%} of pixels"
 
 
+def coarsest(bits) -> int | None:
+    """The least precise of several filter precisions (None: float weights; 0: quantized,
+    grid unknown, the coarsest of all)."""
+    known = [b for b in bits if b is not None]
+    return min(known) if known else None
+
+
 def param_values(v: Variant) -> dict:
     return {k: p.value for k, p in v.params.items()}
 
@@ -173,8 +180,9 @@ def request_for(v: Variant, source: str, inputs: dict, size: tuple[int, int],
     # runners bind them by position, as the sources declare them (layout(binding), argument)
     return RunRequest(
         source=source, entry=v.entry, size=size, binary=binary,
-        textures={n: inputs[n] for n in v.technique.inputs},
+        textures={n: inputs[n] for n in v.technique.inputs if n in inputs},
         filters={n: i.filter for n, i in v.technique.inputs.items()},
+        formats={n: i.format for n, i in v.technique.inputs.items()},
         uniforms={uniform_name(p.name): (p.type, p.value) for p in v.uniforms},
         outputs=list(v.technique.outputs),
         options=list(v.target.options.get("build_options", [])),
@@ -229,7 +237,8 @@ def _run_backend(e: PackEntry, inputs, size, ref, device: str | None,
             return BackendResult(v.target.name, "error", stale, runner.describe(), file=v.file)
         hardware = runner.run(req)
         exact = runner.run(replace(req, defines=[EXACT_FILTERING])) if linear else hardware
-        bits = runner.subtexel_bits() if linear else None
+        bits = coarsest(runner.subtexel_bits(i.format) for i in v.technique.inputs.values()
+                        if i.filter == "linear") if linear else None
     except BackendUnavailable as err:   # the tool compiling what it ships is missing
         return BackendResult(v.target.name, "skipped", str(err), file=v.file)
     except CompileError as err:

@@ -21,7 +21,7 @@ from shadergen.plan import Variant
 from shadergen.render import render_variant, technique_text
 from shadergen.runners.base import Runner, probe_fractions, subtexel_bits, with_defines
 from shadergen.target import targets
-from shadergen.validate import EXACT_FILTERING, validate_pack
+from shadergen.validate import EXACT_FILTERING, coarsest, validate_pack
 
 SIZE = (32, 32)
 LINEAR = sorted(n for n, t in techniques().items() if t.filters_linearly)
@@ -94,7 +94,7 @@ def _perturb_hardware(monkeypatch, target, bits):
             out = {k: v + np.float32(2e-2) for k, v in out.items()}
         return out
     monkeypatch.setattr(cls, "run", run)
-    monkeypatch.setattr(Runner, "subtexel_bits", lambda self: bits)
+    monkeypatch.setattr(Runner, "subtexel_bits", lambda self, fmt="float32": bits)
 
 
 @pytest.mark.parametrize("target", every_target())
@@ -129,13 +129,20 @@ def test_the_exact_form_is_what_validation_gates_for_every_linear_technique(targ
                  for i in range(2))
     report = validate_pack(Pack("lin", size, entries), size)
     assert report.ok, report.failures
+    runner = runner_for(target)
     for c in report.cases:
         b = c.backends[0]
-        assert b.hardware and b.hardware_gated, c.technique
+        # the hardware form is gated where the device filters every linear input's format
+        # in float (llvmpipe: float textures; its RGBA8 filtering is quantized)
+        formats = {i.format for i in techniques()[c.technique].inputs.values()
+                   if i.filter == "linear"}
+        bits = coarsest(runner.subtexel_bits(f) for f in formats)
+        assert b.hardware and b.subtexel_bits == bits, c.technique
+        assert b.hardware_gated == (bits is None), c.technique
 
 
 def test_a_failing_filter_probe_is_that_backends_error_not_a_crash(monkeypatch):
-    def broken(self):
+    def broken(self, fmt="float32"):
         raise RuntimeError("driver lost")
     runner_for("glsl")
     monkeypatch.setattr(Runner, "subtexel_bits", broken)
@@ -171,3 +178,32 @@ def test_the_strict_check_compiles_the_exact_filtering_form_too(target):
     assert strict_or_skip(check_source, t, broken, "hw", stage).ok      # the branch is off
     r = strict_or_skip(check_forms, t, broken, "both", stage, True)
     assert not r.ok and EXACT_FILTERING in r.log
+
+
+@pytest.mark.parametrize("target", ["glsl", "opencl"])
+def test_inputs_are_stored_in_their_format_and_probed_per_format(target):
+    """Validation uploads each input in its declared format, as an engine stores it, and
+    judges the hardware filter per format: a device may filter RGBA8 and float textures
+    differently (llvmpipe weighs RGBA8 in 8 bits, float in float)."""
+    runner = runner_for(target)
+    codes = np.arange(256, dtype=np.float64) / 255.0
+    arr = np.repeat(codes[None, :, None], 4, axis=2).astype(np.float32)
+    src_gl = ("#version 450 core\nlayout(binding = 0) uniform sampler2D t;\n"
+              "layout(location = 0) out vec4 o;\n"
+              "void main() { o = texelFetch(t, ivec2(gl_FragCoord.xy), 0); }\n")
+    src_cl = ("__constant sampler_t s = CLK_NORMALIZED_COORDS_FALSE | CLK_ADDRESS_CLAMP_TO_EDGE"
+              " | CLK_FILTER_NEAREST;\n__kernel void k(read_only image2d_t t, __global float4 *o,"
+              " const int2 size) { int2 p = (int2)(get_global_id(0), get_global_id(1));"
+              " o[p.y * size.x + p.x] = read_imagef(t, s, p); }\n")
+    from shadergen.runners.base import RunRequest
+    from shadergen.inputs import quantize
+    for fmt in ("unorm8", "float16", "float32"):
+        values = quantize(arr, fmt)                  # what validation uploads: representable
+        req = RunRequest(src_gl if target == "glsl" else src_cl, "main" if target == "glsl"
+                         else "k", (256, 1), {"t": values}, {"t": "nearest"}, outputs=["o"],
+                         formats={"t": fmt})
+        out = runner.run(req)["o"]
+        # every stored value reads back: floats exactly; a drivers's unorm8 -> float (GL 4.6
+        # s2.3.5.1: c / 255) within an ULP of numpy's correctly rounded k / 255
+        np.testing.assert_array_max_ulp(out, values, 1 if fmt == "unorm8" else 0)
+    assert runner.subtexel_bits("float32") is None

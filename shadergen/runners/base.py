@@ -45,6 +45,18 @@ class RunRequest:
     # the compiled form the pack ships beside `source` (target.toml [binary]: SPIR-V), which
     # a runner of such a target executes; None: none shipped (the runner compiles `source`)
     binary: bytes | None = None
+    # name -> how the texture is stored: float32 (default) | float16 | unorm8. The values are
+    # already representable (inputs.quantize); a runner that stores each in its format
+    # (Runner.stores_formats) filters it as an engine's texture of that format is filtered
+    formats: dict[str, str] = field(default_factory=dict)
+
+
+def stored(arr: np.ndarray, fmt: str) -> np.ndarray:
+    """`arr` (float32, already quantized to `fmt`) as the array a texture of `fmt` holds:
+    uint8 codes for unorm8, float16, float32 -- exact, no rounding happens here."""
+    if fmt == "unorm8":
+        return np.round(np.asarray(arr, np.float64) * 255.0).astype(np.uint8)
+    return np.ascontiguousarray(arr, np.float16 if fmt == "float16" else np.float32)
 
 
 # Where the linear-filter probe samples: texel coordinate fractions strictly inside (0, 1),
@@ -105,17 +117,24 @@ class Runner:
         """Execute; return output name -> (H, W, 4) float32 with row 0 = pixel y 0."""
         raise NotImplementedError
 
-    def filter_weights(self) -> np.ndarray:
+    # Does run() store each texture in its RunRequest.formats format (else all float32)?
+    stores_formats = False
+
+    def filter_weights(self, fmt: str = "float32") -> np.ndarray:
         """The weight of texel 1 that this device's linear filter gives between two texels
-        at each of probe_fractions() (a 2x1 texture holding 0 and 1)."""
+        at each of probe_fractions() (a 2x1 texture of `fmt` holding 0 and 1)."""
         raise NotImplementedError
 
-    def subtexel_bits(self) -> int | None:
-        """This device's linear-filter precision, measured once (None: float weights)."""
-        if not hasattr(self, "_subtexel_bits"):
-            self._subtexel_bits = subtexel_bits(probe_fractions(),
-                                                self.filter_weights().astype(np.float64))
-        return self._subtexel_bits
+    def subtexel_bits(self, fmt: str = "float32") -> int | None:
+        """This device's linear-filter precision for textures of `fmt`, measured once (None:
+        float weights). A device may filter formats differently: llvmpipe weighs RGBA8
+        textures in 8 bits and float ones in float."""
+        fmt = fmt if self.stores_formats else "float32"
+        cache = self.__dict__.setdefault("_subtexel_bits", {})
+        if fmt not in cache:
+            weights = self.filter_weights(fmt) if fmt != "float32" else self.filter_weights()
+            cache[fmt] = subtexel_bits(probe_fractions(), weights.astype(np.float64))
+        return cache[fmt]
 
 
 # Defined (with_defines) when a linearly filtering technique runs in its exact-filtering

@@ -27,7 +27,10 @@ import re
 import numpy as np
 
 from shadergen.runners.base import (PROBE_N, BackendUnavailable, CompileError, Runner,
-                                    RunRequest, env_index, parse_device, with_defines)
+                                    RunRequest, env_index, parse_device, stored, with_defines)
+
+# moderngl texture dtypes of the stored formats: RGBA8 (normalized), RGBA16F, RGBA32F
+_DTYPE = {"unorm8": "f1", "float16": "f2", "float32": "f4"}
 
 # The linear-filter probe (Runner.filter_weights): pixel i samples between the two texels
 # of `t` at fraction (i + 0.37) / PROBE_N.
@@ -99,10 +102,12 @@ class GLSLRunner(Runner):
             i = self.ctx.info
         return f"{i['GL_RENDERER']} / {i['GL_VERSION']}"
 
-    def filter_weights(self) -> np.ndarray:
+    stores_formats = True
+
+    def filter_weights(self, fmt: str = "float32") -> np.ndarray:
         texels = np.array([[[0, 0, 0, 1], [1, 1, 1, 1]]], np.float32)
         req = RunRequest(_PROBE, "main", (PROBE_N, 1), {"t": texels}, {"t": "linear"},
-                         outputs=["o"], stage="frag")
+                         outputs=["o"], stage="frag", formats={"t": fmt})
         with self.ctx:
             prog = GLSLRunner._program(self, _PROBE, False)
             textures = self._bind_inputs(prog, req)
@@ -129,8 +134,8 @@ class GLSLRunner(Runner):
         textures = []
         for unit, (name, arr) in enumerate(req.textures.items()):
             th, tw = arr.shape[:2]
-            tex = self.ctx.texture((tw, th), 4, np.ascontiguousarray(arr, np.float32).tobytes(),
-                                   dtype="f4")
+            fmt = req.formats.get(name, "float32")     # stored as an engine stores it
+            tex = self.ctx.texture((tw, th), 4, stored(arr, fmt).tobytes(), dtype=_DTYPE[fmt])
             flt = moderngl.LINEAR if req.filters.get(name) == "linear" else moderngl.NEAREST
             tex.filter = (flt, flt)
             tex.repeat_x = tex.repeat_y = False          # clamp to edge, as OpenCL's sampler

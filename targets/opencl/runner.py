@@ -18,7 +18,7 @@ import os
 import numpy as np
 
 from shadergen.runners.base import (PROBE_N, BackendUnavailable, CompileError, Runner,
-                                    RunRequest, env_index, parse_device)
+                                    RunRequest, env_index, parse_device, stored)
 
 # The linear-filter probe (Runner.filter_weights), as the glsl runner's.
 _PROBE = f"""__constant sampler_t s = CLK_NORMALIZED_COORDS_TRUE | CLK_ADDRESS_CLAMP_TO_EDGE |
@@ -87,10 +87,18 @@ class OpenCLRunner(Runner):
             self._programs[key] = prog
         return prog
 
-    def filter_weights(self) -> np.ndarray:
+    stores_formats = True
+
+    def _image(self, arr: np.ndarray, fmt: str):
+        """A read-only RGBA image of `fmt` (CL_UNORM_INT8, CL_HALF_FLOAT, CL_FLOAT) holding
+        `arr`, as an engine stores the texture."""
+        return self.cl.image_from_array(self.ctx, stored(arr, fmt), num_channels=4, mode="r",
+                                        norm_int=fmt == "unorm8")
+
+    def filter_weights(self, fmt: str = "float32") -> np.ndarray:
         cl = self.cl
         texels = np.array([[[0, 0, 0, 1], [1, 1, 1, 1]]], np.float32)
-        img = cl.image_from_array(self.ctx, texels, num_channels=4, mode="r")
+        img = self._image(texels, fmt)
         buf = cl.Buffer(self.ctx, cl.mem_flags.WRITE_ONLY, PROBE_N * 4)
         cl.Kernel(self.build(_PROBE, []), "probe")(self.queue, (PROBE_N,), None, img, buf)
         out = np.empty(PROBE_N, np.float32)
@@ -109,9 +117,8 @@ class OpenCLRunner(Runner):
         cl, (w, h) = self.cl, req.size
         prog = self.build(req.source, req.options + [f"-D {d}" for d in req.defines])
         args = []
-        for arr in req.textures.values():   # kernel argument order = declaration order
-            args.append(cl.image_from_array(self.ctx, np.ascontiguousarray(arr, np.float32),
-                                            num_channels=4, mode="r"))
+        for name, arr in req.textures.items():   # kernel argument order = declaration order
+            args.append(self._image(arr, req.formats.get(name, "float32")))
         args += [self._arg(t, v) for t, v in req.uniforms.values()]
         bufs = [cl.Buffer(self.ctx, cl.mem_flags.READ_WRITE | cl.mem_flags.COPY_HOST_PTR,
                           hostbuf=np.zeros((h, w, 4), np.float32)) for _ in req.outputs]
