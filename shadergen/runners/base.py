@@ -55,7 +55,7 @@ def stored(arr: np.ndarray, fmt: str) -> np.ndarray:
     """`arr` (float32, already quantized to `fmt`) as the array a texture of `fmt` holds:
     uint8 codes for unorm8, float16, float32 -- exact, no rounding happens here."""
     if fmt == "unorm8":
-        return np.round(np.asarray(arr, np.float64) * 255.0).astype(np.uint8)
+        return np.ascontiguousarray(np.round(np.asarray(arr, np.float64) * 255.0), np.uint8)
     return np.ascontiguousarray(arr, np.float16 if fmt == "float16" else np.float32)
 
 
