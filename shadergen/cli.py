@@ -1,6 +1,7 @@
 """The `shadergen` command line. Exit codes: see errors.ExitCode and README "Exit codes"."""
 from __future__ import annotations
 
+import errno
 import functools
 import json
 import math
@@ -19,22 +20,37 @@ from .api import build_scene
 from .pack import build_pack, load_pack
 from .plan import make_plan, select
 from .runners import BackendUnavailable
-from .runners.base import parse_device
+from .runners.base import check_device_variables, parse_device
+from .runners.isolated import RUN_TIMEOUT
 from .target import checked_targets, targets
+
+
+# A full disk, a quota, a file-size limit, a read-only file system: the machine's resources,
+# not a bug, whichever write (a pack, a depfile, a report, fmt) meets them.
+_RESOURCE_ERRNOS = {errno.ENOSPC, errno.EDQUOT, errno.EFBIG, errno.EROFS}
 
 
 def _guard(fn):
     """Turn ShadergenError into diagnostics + exit code. A file that cannot be read or
-    written is bad input (2); anything else is a shadergen bug: traceback, exit 70."""
+    written, a full disk and memory running out are stated errors (2); anything else is a
+    shadergen bug: traceback, exit 70."""
     @functools.wraps(fn)
     def wrapper(*args, **kwargs):
         try:
             try:
                 return fn(*args, **kwargs)
             except OSError as e:
+                where = f" writing {e.filename}" if e.filename else ""
+                if e.errno in _RESOURCE_ERRNOS:
+                    raise fail(f"{e.strerror or e}{where}: nothing was replaced",
+                               hint="free some space (or raise the limit) and run it again",
+                               code="E-resource")
                 if e.filename is None:    # not a user's file (a library, a socket): a bug
                     raise
                 raise fail(f"cannot access {e.filename}: {e.strerror or e}", code="E-io")
+            except MemoryError:
+                raise fail("out of memory", hint="a smaller --size, fewer --jobs, or more "
+                           "memory (docs/reliability.md, Limits)", code="E-resource")
         except ShadergenError as e:
             _report_error(e, kwargs.get("as_json"))
         except (click.exceptions.Exit, click.ClickException, SystemExit, KeyboardInterrupt):
@@ -327,6 +343,22 @@ def _devices(specs, known) -> dict[str, str]:
     return out
 
 
+def _explicit_devices_start(pack, devices: dict[str, str], only, timeout: float) -> None:
+    """A device asked for with --device must be there: one that cannot start is an error
+    (exit 3) rather than a skipped backend (the environment's defaults may be skipped)."""
+    from .runners.isolated import isolated_runner
+    for e in pack.entries:
+        t = e.variant.target
+        if t.name in devices and (only is None or t.name in only):
+            try:
+                isolated_runner(t.runner, devices[t.name], timeout)
+            except BackendUnavailable as err:
+                raise fail(f"--device {t.name}={devices[t.name]}: {err}",
+                           hint="`shadergen validate` without --device uses the default "
+                                "device; docs/validation.md, Devices",
+                           exit_code=ExitCode.MISSING_BACKEND, code="E-device")
+
+
 class _Progress:
     """A progress bar on stderr: click's when stderr is a terminal, else (when asked for)
     one line per case, so logs show it too."""
@@ -386,10 +418,14 @@ class _Progress:
                    "256x256 up, else 1).")
 @click.option("--markdown", is_flag=True,
               help="Print one row per technique (worst error per backend) as Markdown.")
+@click.option("--run-timeout", type=click.FloatRange(min=0.1, max=3600), default=RUN_TIMEOUT,
+              show_default=True, metavar="SECONDS",
+              help="Time limit of one backend run (compile included); a run over it is "
+                   "stopped and fails (docs/reliability.md).")
 @_guard
 def validate(source, scene, backends, materials, techniques_, size, defines, seed, as_json,
-             report_dir,
-             device_specs, progress, require_backends, allow_outside_imports, markdown, jobs):
+             report_dir, device_specs, progress, require_backends, allow_outside_imports,
+             markdown, jobs, run_timeout):
     """Run every backend on identical inputs and diff against the float64 reference.
 
     SOURCE is a .sg file (built in memory) or a pack folder / manifest.json (validates the
@@ -425,14 +461,16 @@ def validate(source, scene, backends, materials, techniques_, size, defines, see
             raise fail(f"--target {b}: scene {pack.scene} has no {b} variants",
                        hint="it has: " + ", ".join(have))
     devices = _devices(device_specs, targets())
+    check_device_variables()
     only = list(backends) or None
+    _explicit_devices_start(pack, devices, only, run_timeout)
     cases = count_cases(pack, only)
     bar = _Progress(cases, progress)
     try:
         size_ = _size(size) or tuple(pack.resolution)
         report = validate_pack(pack, size_, only, seed, progress=bar, devices=devices,
                                jobs=jobs or default_jobs(size_, cases),
-                               keep_images=report_dir is not None)
+                               keep_images=report_dir is not None, isolate=run_timeout)
     finally:
         bar.close()
     if report_dir:

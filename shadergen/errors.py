@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import functools
 import json
+import re
 from dataclasses import dataclass, field
 from enum import IntEnum
 
@@ -75,9 +76,14 @@ class Diagnostic:
 EXCERPT_WIDTH = 100   # a longer source line is shown as a window around the caret
 
 
+_LINE_END = re.compile(r"\r\n|\r|\n")
+
+
 @functools.lru_cache(maxsize=8)
 def _lines(text: str) -> list[str]:
-    return text.splitlines()
+    """Lines as the parser counts them: CR LF, CR or LF end one (str.splitlines would also
+    split at form feeds and U+2028, and the caret would show another line)."""
+    return _LINE_END.split(text)
 
 
 def _excerpt(line: str, col: int, width: int) -> tuple[str, int, int]:

@@ -23,6 +23,7 @@ from .plan import Variant, uniform_name
 from .reference import REFERENCES
 from .runners import BackendUnavailable, RunRequest, get_runner
 from .runners.base import EXACT_FILTERING, CompileError
+from .runners.isolated import IsolationFailure, isolated_runner, start_workers
 
 
 @dataclass
@@ -193,10 +194,13 @@ def _tolerance(declared: float, budget: float | None) -> float:
 
 
 def _run_backend(e: PackEntry, inputs, size, ref, device: str | None,
-                 budget: float | None = None) -> BackendResult:
+                 budget: float | None = None, timeout: float | None = None) -> BackendResult:
+    """One entry on its backend: in this process (timeout None) or in its backend's worker
+    process with that per-run time limit (runners.isolated)."""
     v = e.variant
     try:
-        runner = get_runner(v.target.runner, device)
+        runner = get_runner(v.target.runner, device) if timeout is None else \
+            isolated_runner(v.target.runner, device, timeout)
     except BackendUnavailable as err:
         return BackendResult(v.target.name, "skipped", str(err), file=v.file)
     t0 = time.perf_counter()
@@ -210,6 +214,9 @@ def _run_backend(e: PackEntry, inputs, size, ref, device: str | None,
         return BackendResult(v.target.name, "error",
                              "compile failed:\n" + "\n".join(err.head()), runner.describe(),
                              seconds=time.perf_counter() - t0, file=v.file, log=str(err))
+    except IsolationFailure as err:   # stopped at its time limit, or its process died
+        return BackendResult(v.target.name, "error", f"run failed: {err}", runner.describe(),
+                             seconds=time.perf_counter() - t0, file=v.file)
     except Exception as err:   # a driver/runtime failure of this backend, not of the others
         return BackendResult(v.target.name, "error",
                              f"run failed: {type(err).__name__}: {err}", runner.describe(),
@@ -245,9 +252,10 @@ def count_cases(pack: Pack, targets: list[str] | None = None) -> int:
 
 def validate_case(entries: list[PackEntry], size: tuple[int, int], seed: int = 0,
                   devices: dict[str, str] | None = None,
-                  budget: float | None = None) -> CaseResult:
+                  budget: float | None = None, timeout: float | None = None) -> CaseResult:
     """One material slot: every entry (one per target) on the same inputs; `budget` is the
-    scene's error budget (None: the technique's tolerances alone)."""
+    scene's error budget (None: the technique's tolerances alone); `timeout`: run each
+    backend isolated with that per-run limit (validate_pack's `isolate`)."""
     v = entries[0].variant
     t = v.technique
     case = CaseResult(v.material, v.slot, t.name, [], category=t.category,
@@ -276,7 +284,7 @@ def validate_case(entries: list[PackEntry], size: tuple[int, int], seed: int = 0
                           f"{o.name!r} at {size[0]}x{size[1]}")
             return case
     case.backends = [_run_backend(e, case.inputs, size, case.reference,
-                                  (devices or {}).get(e.variant.target.name), budget)
+                                  (devices or {}).get(e.variant.target.name), budget, timeout)
                      for e in entries]
     ran = [b for b in case.backends if b.outputs]
     for i, a in enumerate(ran):
@@ -313,7 +321,8 @@ def default_jobs(size: tuple[int, int], cases: int) -> int:
 def validate_pack(pack: Pack, size: tuple[int, int] | None = None,
                   targets: list[str] | None = None, seed: int = 0,
                   progress=None, devices: dict[str, str] | None = None,
-                  jobs: int = 1, keep_images: bool = True) -> Report:
+                  jobs: int = 1, keep_images: bool = True,
+                  isolate: float | None = None) -> Report:
     """Validate every case of `pack` at `size` (default: the pack's resolution) on `targets`
     (default: all it has); `devices` maps a target name to a device spec (runners.base);
     `progress(case)` is called after each case. `jobs` worker processes validate cases side
@@ -321,7 +330,9 @@ def validate_pack(pack: Pack, size: tuple[int, int] | None = None,
     spawned: a script calling this with jobs > 1 needs the `if __name__ == "__main__":`
     guard, and what it patched in its own process is not in theirs; each opens its own
     contexts on the same devices. With `keep_images` False, workers return figures without
-    the arrays (no report images)."""
+    the arrays (no report images). `isolate` (seconds; the CLI's --run-timeout) runs each
+    backend in one worker process of its own with that per-run time limit, so a source that
+    hangs or crashes its driver is that run's error (runners.isolated); None: in process."""
     t0 = time.perf_counter()
     size = tuple(size or pack.resolution)
     for e in pack.entries:
@@ -335,7 +346,11 @@ def validate_pack(pack: Pack, size: tuple[int, int] | None = None,
     jobs = max(1, jobs)
     cases = []
     if jobs == 1:
-        results = (validate_case(entries, size, seed, devices, pack.error_budget)
+        if isolate is not None:       # every backend's worker starts at once
+            start_workers(sorted({(e.variant.target.runner,
+                                   (devices or {}).get(e.variant.target.name))
+                                  for g in groups for e in g}, key=str), isolate)
+        results = (validate_case(entries, size, seed, devices, pack.error_budget, isolate)
                    for entries in groups)
         for case in results:
             cases.append(case)
@@ -348,7 +363,7 @@ def validate_pack(pack: Pack, size: tuple[int, int] | None = None,
     with ProcessPoolExecutor(jobs, mp_context=multiprocessing.get_context("spawn"),
                              initializer=add_technique_roots,
                              initargs=(extra_technique_roots(),)) as pool:
-        work = [(entries, size, seed, devices, pack.error_budget, keep_images)
+        work = [(entries, size, seed, devices, pack.error_budget, isolate, keep_images)
                 for entries in groups]
         for case in pool.map(_case_job, work):
             cases.append(case)

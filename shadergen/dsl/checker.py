@@ -9,20 +9,22 @@ from __future__ import annotations
 import difflib
 import functools
 import os
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 from .. import ir
 from ..catalog import Param, Technique, techniques
 from ..errors import Diagnostic, ExitCode, ShadergenError, Span, fail
+from ..safe_io import NotRegular, TooLarge, read_regular
 from ..target import targets
 from . import ast
-from .parser import MAX_SOURCE_BYTES, parse_recovering
+from .parser import MAX_SOURCE_BYTES, MAX_TOKENS, count_tokens, parse_recovering
 from .reserved import name_problem
 from .types import Converter, Type, example, parse_type
 
 MAX_IMPORTED_FILES = 256
 MAX_TOTAL_BYTES = 16 * 1024 * 1024
+MAX_TOTAL_TOKENS = 2 * MAX_TOKENS    # a program with its imports: its parse stays ~3 s
 MAX_DIAGNOSTICS = 200
 MAX_HINTS = 64                 # "did you mean" suggestions per run
 MAX_RESOLUTION = 8192
@@ -353,10 +355,13 @@ class _Loader:
         self.loaded: set[Path] = set()
         self.diags: list[Diagnostic] = []
         self.total = 0
+        self.tokens = 0
 
-    def load(self, text: str, file: str, chain: tuple[Path, ...]) -> None:
+    def load(self, text: str, file: str, chain: tuple[Path, ...],
+             tokens: int | None = None) -> None:
         self.sources[file] = text
         self.total += len(text)
+        self.tokens += count_tokens(text, MAX_TOKENS) if tokens is None else tokens
         try:
             mod, syntax = parse_recovering(text, file)
         except ShadergenError as e:          # refused before parsing (size, NUL, depth)
@@ -381,6 +386,9 @@ class _Loader:
             self.diags.append(Diagnostic(msg, imp.span, hint=hint, code=code))
         if not imp.path or any(ord(c) < 32 or c == "\x7f" for c in imp.path):
             return err("import path is empty or contains a control character")
+        if imp.path.rsplit("/", 1)[-1] in ("", ".", ".."):   # "lib.sg/" would resolve as a file
+            return err(f"import \"{_clip(imp.path)}\" names a folder, not a file",
+                       hint="an import names a .sg file, e.g. import \"lib/skin.sg\"")
         shown = os.path.normpath(os.path.join(os.path.dirname(importer), imp.path))
         try:
             resolved = (Path(importer).resolve().parent / imp.path).resolve()
@@ -410,13 +418,19 @@ class _Loader:
         self.loaded.add(resolved)
         try:
             text = read_source(resolved, shown)
-        except ShadergenError as e:
-            self.diags.extend(e.diagnostics)
+        except ShadergenError as e:        # located at the import where the file gives none
+            self.diags.extend(replace(d, span=d.span or imp.span) for d in e.diagnostics)
             return
         if self.total + len(text) > MAX_TOTAL_BYTES:
             return err(f"the program with its imports exceeds {MAX_TOTAL_BYTES} bytes",
                        code="E-too-large")
-        self.load(text, shown, chain + (resolved,))
+        left = MAX_TOTAL_TOKENS - self.tokens
+        tokens = count_tokens(text, left)
+        if tokens > left:
+            return err(f"the program with its imports exceeds {MAX_TOTAL_TOKENS} tokens",
+                       hint="the limit keeps a check within seconds (docs/dsl.md, Limits)",
+                       code="E-too-large")
+        self.load(text, shown, chain + (resolved,), tokens)
 
 
 def check_source(text: str, file: str, *, allow_outside_imports: bool = False,
@@ -433,6 +447,7 @@ def check_source(text: str, file: str, *, allow_outside_imports: bool = False,
     c = _Checker(techniques() if catalog is None else catalog)
     c.diags.extend(loader.diags)
     materials: dict[str, ir.Material] = {}
+    folded: dict[str, str] = {}                  # casefolded name -> the name declared
     c.incomplete = bool(loader.diags)
     root_mod = loader.modules[-1] if loader.modules and loader.modules[-1].file == file else None
     for mod in loader.modules:
@@ -440,6 +455,14 @@ def check_source(text: str, file: str, *, allow_outside_imports: bool = False,
             if m.name in materials:
                 c.error(f"material '{m.name}' is declared twice", m.span,
                         hint=f"first declared at {_where(materials[m.name].span)}",
+                        code="E-duplicate")
+                continue
+            twin = folded.setdefault(m.name.casefold(), m.name)
+            if twin != m.name:      # one pack folder on macOS and Windows file systems
+                c.error(f"material '{m.name}' differs from material '{twin}' only in case",
+                        m.span, hint=f"'{twin}' is declared at "
+                        f"{_where(materials[twin].span)}; their pack folders would be one "
+                        f"folder on a case-insensitive file system: rename one",
                         code="E-duplicate")
                 continue
             materials[m.name] = c.material(m)
@@ -487,14 +510,16 @@ def read_source(path: str | Path, shown: str | None = None) -> str:
     """The text of a .sg file; refuses unreadable, oversized, binary and non-UTF-8 files."""
     p, name = Path(path), shown or str(path)
     try:
-        with open(p, "rb") as f:
-            data = f.read(MAX_SOURCE_BYTES + 1)
-    except OSError as e:
-        raise fail(f"cannot read {name}: {e.strerror}", code="E-io")
-    if len(data) > MAX_SOURCE_BYTES:
+        data = read_regular(p, MAX_SOURCE_BYTES)
+    except TooLarge:
         raise fail(f"{name} is over {MAX_SOURCE_BYTES} bytes, the limit for one file",
                    Span(name, 1, 1), hint="split it into files joined with `import`",
                    code="E-too-large")
+    except NotRegular as e:
+        raise fail(f"cannot read {name}: it {e.strerror}", hint="give a .sg file",
+                   code="E-io")
+    except OSError as e:
+        raise fail(f"cannot read {name}: {e.strerror}", code="E-io")
     if b"\0" in data:
         line = data[:data.index(b"\0")].count(b"\n") + 1
         raise fail("file contains a NUL byte", Span(name, line, 1),

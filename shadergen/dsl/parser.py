@@ -1,9 +1,9 @@
 """Parse .sg source into the AST (shadergen.dsl.ast), with lark's LALR parser.
 
 Before lark sees the text, ``prescan`` refuses what no valid program contains (NUL bytes, a
-file over the size limit, brackets nested deeper than MAX_DEPTH), so hostile input gets a
+file over the size or token limit, brackets nested deeper than MAX_DEPTH), so hostile input gets a
 clear diagnostic instead of a RecursionError or a long stall. A syntax error does not stop
-the parse: the broken top-level item is blanked out and parsing resumes at the next item, so
+the parse: each top-level item is then parsed on its own and a broken one left out, so
 one run reports every syntax error of the file.
 """
 from __future__ import annotations
@@ -11,6 +11,7 @@ from __future__ import annotations
 import difflib
 import functools
 import gc
+import itertools
 import re
 
 import lark
@@ -20,6 +21,11 @@ from . import ast
 from .reserved import DSL_KEYWORDS
 
 MAX_SOURCE_BYTES = 2 * 1024 * 1024     # one file; docs/dsl.md "Limits"
+# Tokens (names, numbers, strings, punctuation, comments) of one file: lark's LALR parser
+# takes ~10 us a token here, so this bounds one file's parse to about 1.5 s whatever its
+# shape (a 2 MiB one-line list is 1,000,000 tokens). checker.MAX_TOTAL_TOKENS bounds a
+# program with its imports.
+MAX_TOKENS = 150_000
 MAX_DEPTH = 64                         # brackets ( [ { nested in one another
 MAX_SYNTAX_ERRORS = 25
 MAX_WORD = 255                         # characters of one name or number
@@ -49,7 +55,7 @@ ident: NAME
 uniform: "uniform" ["(" value ")"]
 string: STRING
 color: HEXCOLOR
-NUMBER: /[+-]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d+)?(?:%|[A-Za-z]\w*)?/
+NUMBER: /[+-]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][+-]?[0-9]+)?(?:%|[A-Za-z]\w*)?/
 NAME: /[^\W\d]\w*/
 STRING: /"(?:[^"\\\x00-\x1f]|\\(?:["\\\/nt]|u[0-9a-fA-F]{4}))*"/
 HEXCOLOR: /#\w+/
@@ -59,10 +65,15 @@ COMMENT: /\/\/[^\n]*/ | /\/\*(.|\n)*?\*\//
 %ignore COMMENT
 """
 
-_NUMBER = re.compile(r"([+-]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d+)?)(.*)", re.S)
-_ITEM_START = re.compile(r"^[ \t]*(?:import|material|scene)\b", re.M)
+# Digits are ASCII: \d would read Arabic-Indic or superscript digits as numbers
+_NUMBER = re.compile(r"([+-]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][+-]?[0-9]+)?)(.*)", re.S)
 _SCAN = re.compile(r'"(?:\\.|[^"\\\n])*"?|//[^\n]*|/\*.*?(?:\*/|\Z)|[(\[{]|[)\]}]|\w{%d,}'
                    % (MAX_WORD + 1), re.S)
+# One match per token lark would see (a number with its unit, a comment, a string), to count
+# them at C speed before the parser (MAX_TOKENS)
+_TOKEN = re.compile(r'"(?:\\.|[^"\\\n])*"?|//[^\n]*|/\*.*?(?:\*/|\Z)|[+-]?(?:[0-9]+(?:\.[0-9]*)?'
+                    r'|\.[0-9]+)(?:[eE][+-]?[0-9]+)?\w*|#?\w+|\S', re.S)
+_LONE_CR = re.compile(r"\r(?!\n)")
 _KEYWORDS = sorted(DSL_KEYWORDS - {"true", "false"})     # the statement keywords
 _ESCAPES = {'"': '"', "\\": "\\", "/": "/", "n": "\n", "t": "\t"}
 
@@ -88,12 +99,23 @@ def _line_col(text: str, pos: int) -> tuple[int, int]:
     return line, pos - (text.rfind("\n", 0, pos) + 1) + 1
 
 
+def count_tokens(text: str, limit: int) -> int:
+    """How many tokens `text` holds, counted up to limit + 1 (enough to say it is over)."""
+    return sum(1 for _ in itertools.islice(_TOKEN.finditer(text), limit + 1))
+
+
 def prescan(text: str, file: str) -> None:
     """Refuse hostile input cheaply, before the parser (raises ShadergenError)."""
     size = len(text.encode("utf-8", "surrogatepass"))
     if size > MAX_SOURCE_BYTES:
         raise ShadergenError([Diagnostic(
             f"file is {size} bytes; the limit is {MAX_SOURCE_BYTES} bytes", Span(file, 1, 1),
+            hint="split the scene into several files joined with `import`",
+            code="E-too-large")], sources={})
+    if count_tokens(text, MAX_TOKENS) > MAX_TOKENS:
+        raise ShadergenError([Diagnostic(
+            f"file has more than {MAX_TOKENS} tokens (names, numbers, strings, punctuation, "
+            f"comments), the limit for one file", Span(file, 1, 1),
             hint="split the scene into several files joined with `import`",
             code="E-too-large")], sources={})
     if "\0" in text:
@@ -164,42 +186,93 @@ def _syntax_diag(e: lark.exceptions.UnexpectedInput, text: str, file: str
     return _err("unexpected end of file", file, line, col, hint="a '}' may be missing"), pos
 
 
-def _blank(text: str, start: int, end: int) -> str:
-    """Replace text[start:end] by spaces, keeping newlines (so positions stay true)."""
-    return text[:start] + re.sub(r"[^\n]", " ", text[start:end]) + text[end:]
-
-
 def parse_tree(text: str, file: str) -> tuple[lark.Tree | None, list, list[Diagnostic]]:
     """The lark tree of what parses, the comment tokens, and every syntax error.
 
-    After an error the broken top-level item (from the last item start before the error to
-    the next one after it) is blanked out and the rest parsed again, so the tree holds every
-    item that is well formed; None when nothing could be recovered.
+    A file that parses whole is parsed once. Otherwise each top-level item (from one line
+    starting with import, material or scene, outside comments and strings, to the next) is
+    parsed on its own and a broken one is left out, so the tree holds every item that is
+    well formed and the work stays linear in the file's size however many errors it has;
+    None when nothing could be recovered.
     """
     prescan(text, file)
     parser, comments = _grammar_parser()
-    diags: list[Diagnostic] = []
-    work = " " + text[1:] if text.startswith("\ufeff") else text   # a BOM, kept as a column
-    tree = None
-    while True:
+    # a BOM is kept as a column; a lone CR (old Mac line ends) is a line end, as for editors
+    work = " " + text[1:] if text.startswith("\ufeff") else text
+    work = _LONE_CR.sub("\n", work)
+    comments.clear()
+    try:
+        return parser.parse(work), list(comments), []
+    except lark.exceptions.UnexpectedInput:
+        pass
+    return _parse_items(work, file, parser, comments)
+
+
+_ITEM_SCAN = re.compile(r'"(?:\\.|[^"\\\n])*"?|//[^\n]*|/\*.*?(?:\*/|\Z)'
+                        r'|^[ \t]*(?:import|material|scene)\b', re.M | re.S)
+
+
+def _item_starts(work: str) -> list[int]:
+    """Where top-level items start: line starts before import/material/scene that no comment
+    or string covers (0 first, so text before the first item is a chunk of its own)."""
+    starts = [m.start() for m in _ITEM_SCAN.finditer(work) if m.group()[:1] not in '"/']
+    return sorted({0, *starts})
+
+
+def _shift(tok_or_meta, lines: int, chars: int) -> None:
+    """Move a token's or a tree's position from its chunk to the file (chunks start at a line
+    start, so columns stay)."""
+    for a, d in (("line", lines), ("end_line", lines), ("start_pos", chars), ("end_pos", chars)):
+        v = getattr(tok_or_meta, a, None)
+        if isinstance(v, int):
+            setattr(tok_or_meta, a, v + d)
+
+
+def _parse_items(work: str, file: str, parser, comments) -> tuple[lark.Tree | None, list,
+                                                                  list[Diagnostic]]:
+    starts = _item_starts(work)
+    items, kept, diags, errors = [], [], [], 0
+    for k, start in enumerate(starts):
+        end = starts[k + 1] if k + 1 < len(starts) else len(work)
+        chunk, lines = work[start:end], work.count("\n", 0, start)
         comments.clear()
         try:
-            tree = parser.parse(work)
-            break
+            tree = parser.parse(chunk)
         except lark.exceptions.UnexpectedInput as e:
-            d, pos = _syntax_diag(e, work, file)
-            if diags and (d.span, d.message) == (diags[-1].span, diags[-1].message):
-                break                                    # blanking did not get past it
-            diags.append(d)
-            if len(diags) >= MAX_SYNTAX_ERRORS:
-                diags.append(Diagnostic(f"too many syntax errors; stopped after {len(diags)}",
-                                        severity="note", code="E-syntax"))
-                break
-            starts = [m.start() for m in _ITEM_START.finditer(work)]
-            start = max([s for s in starts if s <= pos], default=0)
-            end = min([s for s in starts if s >= pos and s > start], default=len(work))
-            work = _blank(work, start, end)
-    return tree, list(comments), diags
+            errors += 1
+            if errors <= MAX_SYNTAX_ERRORS:
+                diags.append(_chunk_error(e, work, chunk, start, end, lines, file))
+            continue
+        for t in tree.iter_subtrees():
+            _shift(t.meta, lines, start)
+            for c in t.children:
+                if isinstance(c, lark.Token):
+                    _shift(c, lines, start)
+        for c in comments:
+            _shift(c, lines, start)
+        items.extend(tree.children)
+        kept.extend(comments)
+    if errors > MAX_SYNTAX_ERRORS:
+        diags.append(Diagnostic(f"too many syntax errors; stopped after {MAX_SYNTAX_ERRORS}",
+                                severity="note", code="E-syntax"))
+    return (lark.Tree("start", items) if items else None), kept, diags
+
+
+def _chunk_error(e, work: str, chunk: str, start: int, end: int, lines: int,
+                 file: str) -> Diagnostic:
+    """The diagnostic of an error in one item, located in the file. An item that ends before
+    it is complete (a '}' missing) is reported at the next item's first word, as a parse of
+    the whole file would report it."""
+    d, pos = _syntax_diag(e, chunk, file)
+    if d.message == "unexpected end of file" and end < len(work):
+        word = re.match(r"\s*(\w+)", work[end:])
+        line, col = _line_col(work, end + word.start(1))
+        return _err(f"unexpected {word.group(1)!r}", file, line, col, hint=(d.hint or "")
+                    + "; a '}' may be missing before it", end_col=col + len(word.group(1)))
+    span = d.span
+    return Diagnostic(d.message, Span(span.file, span.line + lines, span.col,
+                                      span.end_line + lines if span.end_line else None,
+                                      span.end_col), d.severity, d.hint, d.code)
 
 
 def _module(tree, comments, file: str) -> ast.Module:

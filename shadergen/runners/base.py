@@ -74,10 +74,17 @@ def parse_device(spec: str | None) -> tuple[str | None, int | None]:
         return None, None
     name, sep, index = spec.rpartition(":")
     if not sep:                      # no colon: a bare index or a bare name
-        return (None, int(spec)) if spec.isdigit() else (spec, None)
-    if not index.isdigit():
-        raise BackendUnavailable(f"device spec {spec!r}: expected NAME[:INDEX]")
+        return (None, int(spec)) if is_index(spec) else (spec, None)
+    if not is_index(index):
+        raise BackendUnavailable(f"device spec {spec!r}: expected NAME[:INDEX], INDEX in "
+                                 f"ASCII digits")
     return name or None, int(index)
+
+
+def is_index(text: str) -> bool:
+    """ASCII digits only: str.isdigit() also takes '²' (which int() refuses) and '٣' (which
+    int() reads as 3)."""
+    return text.isascii() and text.isdigit()
 
 
 def env_index(variable: str) -> int | None:
@@ -86,9 +93,25 @@ def env_index(variable: str) -> int | None:
     value = os.environ.get(variable, "")
     if not value:
         return None
-    if not value.isdigit():
+    if not is_index(value):
         raise BackendUnavailable(f"{variable}={value!r} is not a device index (0, 1, ...)")
     return int(value)
+
+
+# The device indexes runners read from the environment (targets/*/runner.py)
+DEVICE_VARIABLES = ("SHADERGEN_GL_DEVICE", "SHADERGEN_CL_DEVICE")
+
+
+def check_device_variables() -> None:
+    """Refuse a malformed device index in the environment as bad input, up front (a runner
+    would only skip its backend with the reason)."""
+    from ..errors import fail
+    for v in DEVICE_VARIABLES:
+        try:
+            env_index(v)
+        except BackendUnavailable as e:
+            raise fail(str(e), hint=f"set {v} to a device index in ASCII digits, or unset it",
+                       code="E-device")
 
 
 class Runner:
