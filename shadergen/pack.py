@@ -7,15 +7,20 @@ from __future__ import annotations
 
 import hashlib
 import json
+import re
 from dataclasses import dataclass
 from pathlib import Path
 
 from . import __version__, ir
 from .atomic import replace_folder, write_text
 from .catalog import techniques
+from .dsl.reserved import name_problem
 from .errors import fail
+from .pack_checks import (MAX_MANIFEST_BYTES, MAX_PACK_SOURCE_BYTES, include_line,
+                          manifest_problem, shown)
 from .plan import Plan, Variant, uniform_name
 from .render import render_variant
+from .safe_io import NotRegular, TooLarge, read_regular
 from .target import targets
 
 SCHEMA = 1
@@ -70,10 +75,11 @@ def build_pack(plan: Plan) -> Pack:
 
 
 def is_pack(folder: Path) -> bool:
-    """Does `folder` hold a shadergen pack (a manifest.json this tool wrote)?"""
+    """Does `folder` hold a shadergen pack (a manifest.json this tool wrote)? A manifest
+    that is not a regular file (a FIFO would block) is no pack's."""
     try:
-        m = json.loads((folder / "manifest.json").read_text(encoding="utf-8"))
-    except (OSError, ValueError):
+        m = json.loads(read_regular(folder / "manifest.json", MAX_MANIFEST_BYTES))
+    except (OSError, ValueError, RecursionError):
         return False
     return isinstance(m, dict) and str(m.get("generator", "")).startswith("shadergen ")
 
@@ -159,9 +165,17 @@ def load_pack(folder: Path) -> Pack:
     folder = Path(folder)
     mpath = folder / "manifest.json" if folder.is_dir() else folder
     try:
-        m = json.loads(mpath.read_text(encoding="utf-8"))
-    except (OSError, ValueError) as e:
-        raise fail(f"cannot read pack manifest {mpath}: {e}", code="E-pack")
+        m = json.loads(read_regular(mpath, MAX_MANIFEST_BYTES).decode("utf-8"))
+    except OSError as e:
+        raise fail(f"cannot read pack manifest {mpath}: it {e.strerror}"
+                   if isinstance(e, (NotRegular, TooLarge)) else
+                   f"cannot read pack manifest {mpath}: {e.strerror or e}", code="E-pack")
+    except (ValueError, RecursionError) as e:     # RecursionError: nested ~1,000+ deep
+        why = "it is nested too deeply" if isinstance(e, RecursionError) else e
+        raise fail(f"cannot read pack manifest {mpath}: {why}", code="E-pack")
+    why = manifest_problem(m)
+    if why:
+        raise _pack_error(mpath, why)
     if not isinstance(m, dict) or m.get("schema") != SCHEMA:
         got = m.get("schema") if isinstance(m, dict) else None
         raise fail(f"{mpath}: pack schema {got!r}, this shadergen reads {SCHEMA}",
@@ -171,12 +185,15 @@ def load_pack(folder: Path) -> Pack:
                    hint="rebuild the pack with this shadergen: `shadergen build`",
                    code="E-pack-version")
     res = m.get("resolution")
-    if not (isinstance(res, list) and len(res) == 2 and
-            all(isinstance(x, int) and 1 <= x <= 8192 for x in res)) or \
+    if not (isinstance(res, list) and len(res) == 2 and     # bool is an int to isinstance
+            all(type(x) is int and 1 <= x <= 8192 for x in res)) or \
             not isinstance(m.get("variants"), list) or not isinstance(m.get("scene"), str):
         raise _pack_error(mpath, "manifest is malformed (scene, resolution or variants)")
+    bad = name_problem(m["scene"])
+    if bad:
+        raise _pack_error(mpath, f"scene name {shown(m['scene'])}: {bad[0]}")
     budget = m.get("error_budget")
-    if budget is not None and not (isinstance(budget, (int, float)) and 0 < budget <= 1):
+    if budget is not None and not (type(budget) in (int, float) and 0 < budget <= 1):
         raise _pack_error(mpath, f"error_budget {budget!r} is not a number in (0, 1]")
     cat, tgt, entries, root = techniques(), targets(), [], mpath.parent.resolve()
     for vj in m["variants"]:
@@ -185,17 +202,33 @@ def load_pack(folder: Path) -> Pack:
                                                       "slot")):
             raise _pack_error(mpath, "a variant lacks technique, target, file, material or slot")
         if vj["technique"] not in cat or vj["target"] not in tgt:
-            raise _pack_error(mpath, f"unknown technique or target in {vj['file']}")
+            raise _pack_error(mpath, f"unknown technique or target in {shown(vj['file'])}")
+        bad = name_problem(vj["material"]) or (
+            None if re.fullmatch(r"[A-Za-z_][A-Za-z0-9_]*", vj["slot"]) else
+            (f"slot {shown(vj['slot'])} is not an identifier",))
+        if bad:
+            raise _pack_error(mpath, f"{shown(vj['file'])}: {bad[0]}")
         path = (mpath.parent / vj["file"]).resolve()
         if root not in path.parents:
-            raise _pack_error(mpath, f"source {vj['file']!r} lies outside the pack")
+            raise _pack_error(mpath, f"source {shown(vj['file'])} lies outside the pack")
         t = cat[vj["technique"]]
         v = Variant(vj["material"], vj["slot"], t, tgt[vj["target"]],
                     _checked_params(mpath, vj, t))
         try:
-            src = path.read_text(encoding="utf-8")
+            src = read_regular(path, MAX_PACK_SOURCE_BYTES).decode("utf-8")
+        except (NotRegular, TooLarge) as e:
+            raise _pack_error(mpath, f"source {vj['file']} {e.strerror}")
         except OSError as e:
             raise fail(f"{mpath}: missing source {vj['file']}: {e.strerror}", code="E-pack")
+        except UnicodeDecodeError as e:
+            raise _pack_error(mpath, f"source {vj['file']} is not UTF-8 text ({e.reason} at "
+                                     f"byte {e.start})")
+        inc = include_line(src)
+        if inc:      # a compiler would read that file into its log, and so into the report
+            raise fail(f"{mpath.parent / vj['file']}:{inc[0]}: #{inc[1]} in a pack source "
+                       f"is refused: validation reads no file but the pack's",
+                       hint="a shadergen source includes nothing; rebuild the pack",
+                       code="E-pack-include")
         entry = PackEntry(v, src)
         # everything but the hash (sources may be edited on purpose) must be what this
         # shadergen would write for that variant: entry point, inputs, outputs, uniforms

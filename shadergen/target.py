@@ -132,13 +132,14 @@ class Target:
         return only is None or technique in only
 
     def literal(self, value, type_: str) -> str:
-        """A constant folded into source, spelled in the technique dialect (pre-suffixing)."""
+        """A constant folded into source, spelled in the technique dialect (pre-suffixing).
+        A negative number is parenthesized: templates write `-{{ p.x }}` or `a-{{ p.x }}`,
+        and `--0.0` would be a decrement, not a number (-0 is a value the checker accepts)."""
         if type_ == "bool":
             return "true" if value else "false"
-        if type_ == "int":
-            return str(int(value))
-        if type_ == "float":
-            return format_float(value)
+        if type_ in ("int", "float"):
+            text = str(int(value)) if type_ == "int" else format_float(value)
+            return f"({text})" if text.startswith("-") else text
         if type_ in ("vec2", "vec3", "vec4", "color") and len(value) in (2, 3, 4):
             return f"vec{len(value)}({', '.join(format_float(v) for v in value)})"
         # enum / list / record parameters drive the template (Jinja), they have no spelling
