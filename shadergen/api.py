@@ -194,7 +194,7 @@ def build_scene(source: str | Path, out_dir: str | Path = "out", *, output=None,
     from .resources import add_technique_roots
     add_technique_roots(include)
     from .overrides import apply_defines
-    from .pack import check_depfile_path, escape_make, write_depfile, write_pack
+    from .pack import check_depfile_path, escape_make, write_depfile, write_pack_files
     from .plan import select
     from .render import template_files
     from .target import checked_targets
@@ -213,7 +213,8 @@ def build_scene(source: str | Path, out_dir: str | Path = "out", *, output=None,
         check_depfile_path(Path(depfile), deps)
         for d in deps + [str(dest / "manifest.json")]:
             escape_make(d)
-    dest = write_pack(build_pack(plan), dest)
+    dest = write_pack_files(build_pack(plan), dest,
+                            Path(depfile) if depfile is not None else None).folder
     if depfile is not None:
         write_depfile(Path(depfile), str(dest / "manifest.json"), deps)
     return Built(dest, plan, prog, deps)

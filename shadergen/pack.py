@@ -11,7 +11,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from . import __version__, ir
-from .atomic import replace_folder, write_text
+from .atomic import Reuse, Written, write_folder, write_text
 from .catalog import techniques
 from .errors import fail
 from .plan import Plan, Variant, uniform_name
@@ -29,6 +29,10 @@ class PackEntry:
     @property
     def sha256(self) -> str:
         return hashlib.sha256(self.source.encode()).hexdigest()
+
+    def file_spec(self) -> bytes | Reuse:
+        """What write_pack writes for it (atomic.write_folder's spelling)."""
+        return self.source.encode()
 
 
 @dataclass
@@ -78,25 +82,44 @@ def is_pack(folder: Path) -> bool:
     return isinstance(m, dict) and str(m.get("generator", "")).startswith("shadergen ")
 
 
-def write_pack(pack: Pack, dest: Path) -> Path:
-    """Write the pack into dest (a folder) so that dest is always either the old or the new
-    pack (atomic.replace_folder). What dest holds is replaced only if it is empty or a
-    shadergen pack: a build never deletes a user's folder (E-not-a-pack, exit 2)."""
-    dest = Path(dest)
+def manifest_bytes(pack: Pack) -> bytes:
+    return (json.dumps(pack.manifest(), indent=2, sort_keys=True) + "\n").encode()
+
+
+def check_replaceable(dest: Path) -> None:
+    """What dest holds is replaced only if it is empty or a shadergen pack: a build never
+    deletes a user's folder (E-not-a-pack, exit 2)."""
     real = dest.resolve() if dest.is_symlink() else dest
     if real.exists() and not (real.is_dir() and (not any(real.iterdir()) or is_pack(real))):
         raise fail(f"{dest} exists and is not a shadergen pack: refusing to replace it",
                    hint="choose an empty or new folder, or delete it yourself",
                    code="E-not-a-pack")
 
-    def fill(tmp: Path) -> None:
-        for e in pack.entries:
-            f = tmp / e.variant.file
-            f.parent.mkdir(parents=True, exist_ok=True)
-            f.write_text(e.source, encoding="utf-8", newline="\n")
-        (tmp / "manifest.json").write_text(
-            json.dumps(pack.manifest(), indent=2, sort_keys=True) + "\n", encoding="utf-8")
-    return replace_folder(dest, fill)
+
+def write_pack_files(pack: Pack, dest: Path, depfile: Path | None = None) -> Written:
+    """Write the pack into dest (a folder) by atomic.write_folder's protocol: dest is always
+    the old or the new pack, whole; files whose bytes did not change keep their inode and
+    mtime, and a rebuild that changes nothing writes nothing (a depfile that will be
+    written inside the folder afterwards does not count)."""
+    dest = Path(dest)
+    check_replaceable(dest)
+    files = {e.variant.file: e.file_spec() for e in pack.entries}
+    files["manifest.json"] = manifest_bytes(pack)
+    return write_folder(dest, files, _inside(depfile, dest))
+
+
+def _inside(path: Path | None, folder: Path) -> frozenset[str]:
+    if path is None:
+        return frozenset()
+    try:
+        return frozenset([Path(path).resolve().relative_to(folder.resolve()).as_posix()])
+    except ValueError:
+        return frozenset()
+
+
+def write_pack(pack: Pack, dest: Path) -> Path:
+    """write_pack_files, returning the pack's folder."""
+    return write_pack_files(pack, dest).folder
 
 
 def escape_make(path: str) -> str:
@@ -121,9 +144,16 @@ def check_depfile_path(depfile: Path, deps: list[str]) -> None:
 
 
 def write_depfile(depfile: Path, target: str, deps: list[str]) -> None:
-    """Make-style depfile: one rule, sorted and escaped dependencies; written atomically."""
+    """Make-style depfile: one rule, sorted and escaped dependencies; written atomically,
+    and not at all when it already holds these bytes (a no-op build touches nothing)."""
     line = escape_make(target) + ":" + "".join(
         " \\\n  " + escape_make(d) for d in sorted(set(deps)))
+    try:
+        if Path(depfile).is_file() and \
+                Path(depfile).read_text(encoding="utf-8") == line + "\n":
+            return
+    except (OSError, ValueError):
+        pass
     write_text(depfile, line + "\n")
 
 

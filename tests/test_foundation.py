@@ -304,23 +304,21 @@ def test_outputs_get_the_umasks_permissions_and_fmt_keeps_mode_and_links(tmp_pat
 
 
 def test_a_failed_pack_swap_leaves_the_old_pack(tmp_path, monkeypatch):
-    import os
+    import errno
 
     import shadergen.atomic as atomic
     assert cli("build", SKIN, "--out", tmp_path).exit_code == 0
     before = (tmp_path / "skin/manifest.json").read_bytes()
-    real_replace, calls = os.replace, []
+    scene = tmp_path / "skin.sg"
+    scene.write_text(Path(SKIN).read_text().replace("f0: 0.028", "f0: 0.03"))
 
-    def failing_second_replace(a, b):
-        calls.append((a, b))
-        if len(calls) == 2:
-            raise OSError(28, "No space left on device", str(b))
-        return real_replace(a, b)
-    monkeypatch.setattr(atomic.os, "replace", failing_second_replace)
-    r = cli("build", SKIN, "--out", tmp_path)
+    def no_space(tmp, dest):
+        raise OSError(errno.ENOSPC, "No space left on device", str(dest))
+    monkeypatch.setattr(atomic, "swap_in", no_space)
+    r = cli("build", scene, "--out", tmp_path)
     assert r.exit_code == 2 and "No space left" in r.output
     assert (tmp_path / "skin/manifest.json").read_bytes() == before
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["skin"]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["skin", "skin.sg"]
 
 
 def test_device_mistakes_are_said_not_silently_skipped():

@@ -66,33 +66,40 @@ def touched_files(root: Path) -> list[tuple[str, Path]]:
             ("template", t.template_path), ("technique.toml", t.folder / "technique.toml")]
 
 
-def check_rebuilds(root: Path, build, manifest: Path) -> tuple[str, str]:
-    """build() runs the build system and returns its output; each touch rebuilds once."""
+def check_rebuilds(root: Path, build, manifest: Path, ran, restat: bool = True
+                   ) -> tuple[str, str]:
+    """build() runs the build system and returns its output, ran(output) whether shadergen
+    ran: touching each input reruns it once (twice where the build system has no restat),
+    rewriting nothing as the bytes are the same; a real edit rewrites the manifest."""
     with open(Path(tempfile.gettempdir()) / "shadergen-test-pipeline.lock", "w") as lock:
         fcntl.flock(lock, fcntl.LOCK_EX)     # one test at a time touches repository files
-        return _check_rebuilds(root, build, manifest)
+        return _check_rebuilds(root, build, manifest, ran, restat)
 
 
-def _check_rebuilds(root: Path, build, manifest: Path) -> tuple[str, str]:
+def _check_rebuilds(root: Path, build, manifest: Path, ran, restat: bool) -> tuple[str, str]:
     files = touched_files(root)
     first = build()
-    assert manifest.is_file(), first
+    assert manifest.is_file() and ran(first), first
     stamp = manifest.stat().st_mtime_ns
     again = build()
-    assert manifest.stat().st_mtime_ns == stamp, again
+    assert not ran(again) and manifest.stat().st_mtime_ns == stamp, again
     restore: list = []
     try:
         for what, path in files:
             time.sleep(0.05)          # past the last output's mtime tick
             touch(path, restore)
             out = build()
-            assert manifest.stat().st_mtime_ns > stamp, f"touching the {what}: {out}"
-            stamp = manifest.stat().st_mtime_ns
+            assert ran(out), f"touching the {what}: {out}"
+            assert manifest.stat().st_mtime_ns == stamp, f"same bytes rewritten: {what}"
             out = build()
-            assert manifest.stat().st_mtime_ns == stamp, f"after the {what}: {out}"
+            assert not ran(out) or not restat, f"after the {what}: {out}"
     finally:
         for path, times in restore:
             os.utime(path, ns=times)
+    lib = files[1][1]
+    lib.write_text(lib.read_text().replace("f0: 0.028", "f0: 0.03"))
+    out = build()
+    assert ran(out) and manifest.stat().st_mtime_ns > stamp, f"an edited import: {out}"
     return first, again
 
 
@@ -107,7 +114,8 @@ def test_the_ninja_example(tmp_path):
     text = block("ninja").replace("shadergen = shadergen", f"shadergen = {SHADERGEN}")
     (tmp_path / "build.ninja").write_text(text)
     first, again = check_rebuilds(tmp_path, lambda: run([ninja], tmp_path),
-                                  tmp_path / "pack" / "skin" / "manifest.json")
+                                  tmp_path / "pack" / "skin" / "manifest.json",
+                                  lambda out: "shadergen scenes/skin.sg" in out)
     assert "shadergen scenes/skin.sg" in first
     assert "ninja: no work to do." in again
     deps = run([ninja, "-t", "deps"], tmp_path)
@@ -129,6 +137,7 @@ def test_the_cmake_example(tmp_path):
     run([cmake, "-S", ".", "-B", "build", *gen, f"-DSHADERGEN={SHADERGEN}"], tmp_path)
     first, again = check_rebuilds(
         tmp_path, lambda: run([cmake, "--build", "build"], tmp_path),
-        tmp_path / "build" / "pack" / "skin" / "manifest.json")
+        tmp_path / "build" / "pack" / "skin" / "manifest.json",
+        lambda out: "shadergen: pack skin" in out, restat=bool(gen))
     assert "shadergen: pack skin" in first
     assert "shadergen: pack skin" not in again
