@@ -15,24 +15,35 @@ technique declares (8-bit, half), exactly as validation does.
 """
 from __future__ import annotations
 
+import importlib
 from dataclasses import dataclass
 from pathlib import Path
 
-import numpy as np
-
 from .catalog import Technique, techniques
-from .dsl import check_file
 from .errors import ShadergenError, fail  # noqa: F401  (re-exported)
-from .inputs import input_size, make_inputs, quantize
 from .ir import ParamValue
-from .metrics import Metrics, compare  # noqa: F401  (re-exported for users' tests)
 from .pack import Pack, PackEntry, build_pack
 from .plan import Plan, Variant, make_plan
-from .reference import REFERENCES
-from .render import render_variant
-from .runners import BackendUnavailable, CompileError, can_start  # noqa: F401
 from .target import targets
-from .validate import CaseResult, Report, run_entry, validate_case, validate_pack
+
+# Names this module re-exports from the execution side (numpy, the runners, validation):
+# imported when first asked for, so `build` never pays for them (docs/performance.md).
+_LAZY = {"Metrics": "metrics", "compare": "metrics", "BackendUnavailable": "runners",
+         "CompileError": "runners", "can_start": "runners", "CaseResult": "validate",
+         "Report": "validate", "run_entry": "validate", "validate_case": "validate",
+         "validate_pack": "validate", "REFERENCES": "reference", "input_size": "inputs",
+         "make_inputs": "inputs", "quantize": "inputs", "render_variant": "render",
+         "check_file": "dsl"}
+
+
+def __getattr__(name: str):
+    if name in _LAZY:
+        return getattr(importlib.import_module(f".{_LAZY[name]}", __package__), name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def _lazy(*names):
+    return [__getattr__(n) for n in names]
 
 DEFAULT_SIZE = (64, 64)
 
@@ -73,6 +84,7 @@ def _variant(technique: str, target: str, params: dict | None) -> Variant:
 def default_inputs(technique: str, size=DEFAULT_SIZE, seed: int = 0) -> dict[str, np.ndarray]:
     """The procedural inputs validation uses for this technique at `size` (width, height);
     the caller's own copies (validation shares read-only ones)."""
+    make_inputs, = _lazy('make_inputs')
     return {n: a.copy() for n, a in make_inputs(_technique(technique).inputs, tuple(size),
                                                    seed).items()}
 
@@ -82,6 +94,8 @@ def prepare_inputs(technique: str, inputs: dict[str, np.ndarray],
     """User arrays -> what every backend and the reference read: RGBA float32, quantized to
     each input's declared format; returns (inputs, output size). The size is `size`, else
     what the arrays imply through each input's declared scale."""
+    import numpy as np
+    input_size, quantize = _lazy('input_size', 'quantize')
     t = _technique(technique)
     missing, extra = set(t.inputs) - set(inputs), set(inputs) - set(t.inputs)
     if missing or extra:
@@ -121,6 +135,7 @@ def run_technique(technique: str, inputs: dict[str, np.ndarray] | None = None,
     `size`) on `device` (runners.base; default: environment) and return output name ->
     (H, W, 4) float32, row 0 = pixel y 0. Raises BackendUnavailable when the backend cannot
     start, CompileError when it rejects the source."""
+    can_start, BackendUnavailable, render_variant, run_entry = _lazy('can_start', 'BackendUnavailable', 'render_variant', 'run_entry')
     if backend is None:
         backend = next((n for n, t in sorted(targets().items())
                         if t.emits(technique) and can_start(t.runner)), None)
@@ -138,6 +153,7 @@ def run_technique(technique: str, inputs: dict[str, np.ndarray] | None = None,
 def run_reference(technique: str, inputs: dict[str, np.ndarray], params: dict | None = None,
                   size: tuple[int, int] | None = None) -> dict[str, np.ndarray]:
     """The independent float64 reference of `technique` on the same (prepared) inputs."""
+    REFERENCES, = _lazy('REFERENCES')
     t = _technique(technique)
     unknown = set(params or {}) - set(t.params)
     if unknown:
@@ -154,6 +170,7 @@ def validate_technique(technique: str, params: dict | None = None,
                        devices: dict[str, str] | None = None) -> CaseResult:
     """Validate one technique as `shadergen validate` does (procedural inputs, every backend
     vs the reference and vs each other); `.ok`, `.backends[i].metrics`, `.cross`."""
+    render_variant, validate_case = _lazy('render_variant', 'validate_case')
     names = backends or [n for n, t in targets().items() if t.runner and t.emits(technique)]
     entries = []
     for b in names:
@@ -166,6 +183,7 @@ def validate_file(path: str | Path, scene: str | None = None, backends: list[str
                   size: tuple[int, int] | None = None, seed: int = 0,
                   devices: dict[str, str] | None = None) -> Report:
     """Check, plan, generate and validate a .sg file's scene; returns the Report."""
+    check_file, validate_pack = _lazy('check_file', 'validate_pack')
     prog = check_file(path)
     return validate_pack(build_pack(make_plan(prog.scene(scene))), size, backends, seed,
                          devices=devices)
@@ -194,12 +212,14 @@ def build_scene(source: str | Path, out_dir: str | Path = "out", *, output=None,
     from .resources import add_technique_roots
     add_technique_roots(include)
     from .overrides import apply_defines
-    from .pack import check_depfile_path, escape_make, write_depfile, write_pack_files
+    from .buildcache import write_plan
+    from .pack import check_depfile_path, escape_make, write_depfile
     from .plan import select
     from .render import template_files
     from .target import checked_targets
     targets = checked_targets(targets)
     source = str(source)
+    from .dsl import check_file
     prog = check_file(source, allow_outside_imports=allow_outside_imports)
     sc = apply_defines(prog.scene(scene), defines)
     plan = make_plan(sc, targets)
@@ -213,8 +233,7 @@ def build_scene(source: str | Path, out_dir: str | Path = "out", *, output=None,
         check_depfile_path(Path(depfile), deps)
         for d in deps + [str(dest / "manifest.json")]:
             escape_make(d)
-    dest = write_pack_files(build_pack(plan), dest,
-                            Path(depfile) if depfile is not None else None).folder
+    dest = write_plan(plan, dest, Path(depfile) if depfile is not None else None).folder
     if depfile is not None:
         write_depfile(Path(depfile), str(dest / "manifest.json"), deps)
     return Built(dest, plan, prog, deps)
@@ -245,6 +264,7 @@ def validate_pack_dir(folder: str | Path, backends: list[str] | None = None,
                       devices: dict[str, str] | None = None) -> Report:
     """Validate a pack on disk (as `shadergen validate out/<scene>`)."""
     from .pack import load_pack
+    validate_pack, = _lazy("validate_pack")
     return validate_pack(load_pack(Path(folder)), size, backends, seed, devices=devices)
 
 

@@ -13,14 +13,17 @@ import click
 from . import __version__
 from .atomic import write_text
 from .catalog import techniques
-from .dsl import check_file
 from .errors import ExitCode, ShadergenError, fail
 from .api import build_scene
 from .pack import build_pack, load_pack
 from .plan import make_plan, select
-from .runners import BackendUnavailable
-from .runners.base import parse_device
 from .target import checked_targets, targets
+
+
+def check_file(*args, **kwargs):
+    """dsl.check_file, imported on first use (the parser costs a no-op build time)."""
+    from .dsl import check_file as check
+    return check(*args, **kwargs)
 
 
 def _guard(fn):
@@ -311,6 +314,8 @@ def _summary(report) -> str:
 
 
 def _devices(specs, known) -> dict[str, str]:
+    from .runners import BackendUnavailable
+    from .runners.base import parse_device
     out = {}
     for s in specs:
         target, sep, spec = s.partition("=")

@@ -15,7 +15,6 @@ from .atomic import Reuse, Written, write_folder, write_text
 from .catalog import techniques
 from .errors import fail
 from .plan import Plan, Variant, uniform_name
-from .render import render_variant
 from .target import targets
 
 SCHEMA = 1
@@ -67,9 +66,11 @@ def _variant_json(e: PackEntry) -> dict:
     }
 
 
-def build_pack(plan: Plan) -> Pack:
-    return Pack(plan.scene.name, plan.scene.resolution,
-                [PackEntry(v, render_variant(v)) for v in plan.variants],
+def build_pack(plan: Plan, entry=None) -> Pack:
+    """The pack of a plan; entry(variant) makes each entry (default: rendered now)."""
+    from .render import render_variant
+    entry = entry or (lambda v: PackEntry(v, render_variant(v)))
+    return Pack(plan.scene.name, plan.scene.resolution, [entry(v) for v in plan.variants],
                 Path(plan.scene.file).name, plan.scene.settings.get("error_budget"))
 
 

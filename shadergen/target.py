@@ -20,7 +20,6 @@ import re
 from dataclasses import dataclass
 from pathlib import Path
 
-import numpy as np
 
 from .catalog import tomllib
 from .resources import subfolders, targets_root
@@ -56,6 +55,7 @@ def _matching_paren(source: str, open_: int) -> int:
 
 def format_float(x: float) -> str:
     """Shortest decimal that round-trips through float32, always with a '.' (so it is float)."""
+    import numpy as np      # here, not at the top: a no-op build spells no literal
     s = np.format_float_positional(np.float32(x), unique=True, trim="0")
     if "e" not in s and "." not in s:
         s += ".0"

@@ -41,13 +41,15 @@ def _consistent(path) -> str | None:
         for rel in names:
             if not (folder / rel).read_text().startswith(v + " "):
                 return f"half-swapped: {rel} not {v}"
+        if len(names) != 20:
+            raise FileNotFoundError(f"{20 - len(names)} of the files")
     except FileNotFoundError as e:
         if os.stat(path).st_ino != os.fstat(fd).st_ino:
             return "superseded"
-        return f"missing: {e.filename}"
+        return f"missing: {e.filename or e}"
     finally:
         os.close(fd)
-    return v if len(names) == 20 else f"half: {len(names)} files"
+    return v
 
 
 def test_unchanged_files_keep_inode_and_mtime_and_a_no_op_writes_nothing(tmp_path):
@@ -89,18 +91,29 @@ _WRITER = textwrap.dedent("""
     from shadergen import atomic
     sys.path.insert(0, {tests!r})
     from test_atomic import _version
+    import os, time
+    real_replace, real_renameat2 = os.replace, atomic._renameat2
+    def slow_replace(a, b):       # every step of a swap slowed, so a gap would show
+        time.sleep(0.005)
+        real_replace(a, b)
+    def slow_renameat2(*a):
+        time.sleep(0.005)
+        return False if {fallback!r} else real_renameat2(*a)
+    os.replace, atomic._renameat2 = slow_replace, slow_renameat2
     for n in range({times}):
         atomic.write_folder(Path({dest!r}), _version({versions}[n % len({versions})]))
 """)
 
 
-def _writer(dest, versions, times) -> subprocess.Popen:
+def _writer(dest, versions, times, fallback=False) -> subprocess.Popen:
     code = _WRITER.format(tests=os.path.dirname(__file__), dest=str(dest), times=times,
-                          versions=versions)
+                          versions=versions, fallback=fallback)
     return subprocess.Popen([sys.executable, "-c", code])
 
 
-def test_a_polling_reader_never_sees_the_folder_missing_or_half_swapped(tmp_path):
+@pytest.mark.parametrize("fallback", [False, True])
+def test_a_polling_reader_never_sees_the_folder_missing_or_half_swapped(tmp_path, fallback):
+    """With the exchange, never; the two-rename fallback shows the reader can tell."""
     dest = tmp_path / "pack"
     atomic.write_folder(dest, _version(0))
     bad, stop = [], threading.Event()
@@ -113,12 +126,13 @@ def test_a_polling_reader_never_sees_the_folder_missing_or_half_swapped(tmp_path
     reader = threading.Thread(target=poll)
     reader.start()
     try:
-        p = _writer(dest, [1, 2, 3], 40)
+        p = _writer(dest, [1, 2, 3], 40, fallback)
         p.wait(120)
     finally:
         stop.set()
         reader.join()
-    assert p.returncode == 0 and bad == []
+    assert p.returncode == 0
+    assert bad == [] if not fallback else any(b.startswith("missing") for b in bad), bad
 
 
 def test_two_concurrent_writers_both_succeed_and_leave_one_version_whole(tmp_path):
