@@ -14,15 +14,18 @@ import click
 from . import __version__
 from .atomic import write_text
 from .catalog import techniques
-from .dsl import check_file
 from .errors import ExitCode, ShadergenError, fail
 from .api import build_scene
 from .pack import build_pack, load_pack
 from .plan import make_plan, select
-from .runners import BackendUnavailable
-from .runners.base import check_device_variables, parse_device
-from .runners.isolated import RUN_TIMEOUT
+from .limits import RUN_TIMEOUT
 from .target import checked_targets, targets
+
+
+def check_file(*args, **kwargs):
+    """dsl.check_file, imported on first use (the parser costs a no-op build time)."""
+    from .dsl import check_file as check
+    return check(*args, **kwargs)
 
 
 # A full disk, a quota, a file-size limit, a read-only file system: the machine's resources,
@@ -327,6 +330,8 @@ def _summary(report) -> str:
 
 
 def _devices(specs, known) -> dict[str, str]:
+    from .runners import BackendUnavailable
+    from .runners.base import parse_device
     out = {}
     for s in specs:
         target, sep, spec = s.partition("=")
@@ -461,6 +466,7 @@ def validate(source, scene, backends, materials, techniques_, size, defines, see
             raise fail(f"--target {b}: scene {pack.scene} has no {b} variants",
                        hint="it has: " + ", ".join(have))
     devices = _devices(device_specs, targets())
+    from .runners.base import check_device_variables
     check_device_variables()
     only = list(backends) or None
     _explicit_devices_start(pack, devices, only, run_timeout)

@@ -17,12 +17,8 @@ import multiprocessing
 import signal
 import threading
 
-import numpy as np
-
+from ..limits import RUN_TIMEOUT, START_TIMEOUT
 from .base import BackendUnavailable, CompileError, Runner, RunRequest
-
-RUN_TIMEOUT = 120.0      # seconds for one run (compile included); validate --run-timeout
-START_TIMEOUT = 60.0     # seconds for a worker to import its runtime and open its device
 
 
 class IsolationFailure(Exception):
@@ -158,10 +154,10 @@ class IsolatedRunner(Runner):
     def describe(self) -> str:
         return self._describe
 
-    def run(self, req: RunRequest) -> dict[str, np.ndarray]:
+    def run(self, req: RunRequest) -> dict:
         return self._call("run", req)
 
-    def filter_weights(self) -> np.ndarray:
+    def filter_weights(self):
         return self._call("filter_weights")
 
     def subtexel_bits(self) -> int | None:
