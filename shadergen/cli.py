@@ -351,6 +351,7 @@ def _devices(specs, known) -> dict[str, str]:
 def _explicit_devices_start(pack, devices: dict[str, str], only, timeout: float) -> None:
     """A device asked for with --device must be there: one that cannot start is an error
     (exit 3) rather than a skipped backend (the environment's defaults may be skipped)."""
+    from .runners import BackendUnavailable
     from .runners.isolated import isolated_runner
     for e in pack.entries:
         t = e.variant.target

@@ -163,6 +163,10 @@ def write_depfile(depfile: Path, target: str, deps: list[str]) -> None:
     write_text(depfile, line + "\n")
 
 
+# What the DSL makes of a scene, material or slot name (names are printed and are folders)
+_IDENTIFIER = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
+
+
 def _pack_error(mpath: Path, what: str) -> Exception:
     return fail(f"{mpath}: {what}", hint="rebuild the pack with `shadergen build`",
                 code="E-pack")
@@ -219,10 +223,8 @@ def load_pack(folder: Path) -> Pack:
             all(type(x) is int and 1 <= x <= 8192 for x in res)) or \
             not isinstance(m.get("variants"), list) or not isinstance(m.get("scene"), str):
         raise _pack_error(mpath, "manifest is malformed (scene, resolution or variants)")
-    from .dsl.reserved import name_problem     # lazily: the CLI starts without the DSL
-    bad = name_problem(m["scene"])
-    if bad:
-        raise _pack_error(mpath, f"scene name {shown(m['scene'])}: {bad[0]}")
+    if not _IDENTIFIER.fullmatch(m["scene"]):
+        raise _pack_error(mpath, f"scene name {shown(m['scene'])} is not an identifier")
     budget = m.get("error_budget")
     if budget is not None and not (type(budget) in (int, float) and 0 < budget <= 1):
         raise _pack_error(mpath, f"error_budget {budget!r} is not a number in (0, 1]")
@@ -234,11 +236,10 @@ def load_pack(folder: Path) -> Pack:
             raise _pack_error(mpath, "a variant lacks technique, target, file, material or slot")
         if vj["technique"] not in cat or vj["target"] not in tgt:
             raise _pack_error(mpath, f"unknown technique or target in {shown(vj['file'])}")
-        bad = name_problem(vj["material"]) or (
-            None if re.fullmatch(r"[A-Za-z_][A-Za-z0-9_]*", vj["slot"]) else
-            (f"slot {shown(vj['slot'])} is not an identifier",))
-        if bad:
-            raise _pack_error(mpath, f"{shown(vj['file'])}: {bad[0]}")
+        for key in ("material", "slot"):
+            if not _IDENTIFIER.fullmatch(vj[key]):
+                raise _pack_error(mpath, f"{shown(vj['file'])}: {key} {shown(vj[key])} is not "
+                                         f"an identifier")
         path = (mpath.parent / vj["file"]).resolve()
         if root not in path.parents:
             raise _pack_error(mpath, f"source {shown(vj['file'])} lies outside the pack")

@@ -324,9 +324,10 @@ def test_a_failed_pack_swap_leaves_the_old_pack(tmp_path, monkeypatch):
 def test_device_mistakes_are_said_not_silently_skipped():
     r = cli("validate", SKIN, "--device", "opencl=pocl:abc")
     assert r.exit_code == 2 and "expected NAME[:INDEX]" in r.output
+    # a malformed index in the environment is bad input (#15: exit 2, not a skip)
     r = shadergen_proc("validate", SKIN, "--backend", "opencl", "--require-backends",
                        env={"SHADERGEN_CL_DEVICE": "-1"})
-    assert r.returncode == 3 and "SHADERGEN_CL_DEVICE='-1' is not a device index" in r.stderr
+    assert r.returncode == 2 and "SHADERGEN_CL_DEVICE='-1' is not a device index" in r.stderr
 
 
 def test_validate_markdown_gives_one_row_per_technique():

@@ -58,13 +58,14 @@ def test_json_report_carries_the_metrics(both):
     assert case["cross"]["glsl~opencl:specular"]["ok"]
 
 
-def test_a_backend_that_cannot_start_is_skipped_with_its_reason(both):
+def test_a_device_asked_for_that_cannot_start_is_an_error_with_its_reason(both):
+    # an explicit request that cannot be met is an error (#15), not a skipped backend
+    for spec in ("opencl=no-such-platform", "opencl=pocl:999"):
+        r = cli("validate", SKIN, "--device", spec)
+        assert r.exit_code == 3, r.output
+        assert f"--device {spec}: " in r.stderr and "E-device" not in r.stdout
     r = cli("validate", SKIN, "--device", "opencl=no-such-platform")
-    assert r.exit_code == 0, r.output
-    assert "SKIPPED: no OpenCL platform matches --device='no-such-platform'" in r.stdout
-    assert "skipped: opencl:" in r.stderr
-    r = cli("validate", SKIN, "--device", "opencl=no-such-platform", "--require-backends")
-    assert r.exit_code == 3
+    assert "no OpenCL platform matches --device='no-such-platform'" in r.stderr
 
 
 def test_only_the_requested_backend_runs(both):
