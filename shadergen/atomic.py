@@ -62,6 +62,9 @@ def write_text(path: str | Path, text: str) -> Path:
     path = Path(path)
     if path.is_symlink():
         path = path.resolve()
+    if path.exists() and not path.is_file():     # `--depfile /dev/null` as root would
+        raise IsADirectoryError(errno.EISDIR if path.is_dir() else errno.EINVAL,  # replace
+                                "not a regular file: refusing to replace it", str(path))
     if path.exists() and not path.stat().st_mode & 0o222:
         raise PermissionError(13, "the file is read-only", str(path))
     path.parent.mkdir(parents=True, exist_ok=True)

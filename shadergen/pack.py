@@ -141,6 +141,10 @@ def escape_make(path: str) -> str:
 def check_depfile_path(depfile: Path, deps: list[str]) -> None:
     """Refuse a depfile that would overwrite one of the files it lists (through a symlink
     too): `--depfile scene.sg` must not destroy the scene."""
+    if depfile.exists() and not depfile.is_file():    # /dev/null, a FIFO, a folder
+        raise fail(f"--depfile {depfile} is not a regular file: refusing to replace it",
+                   hint="write the depfile beside the pack, e.g. out/<scene>.d",
+                   code="E-depfile")
     target = depfile.resolve()
     for d in deps:
         if Path(d).resolve() == target:
