@@ -45,7 +45,7 @@ def _guard(fn):
             except OSError as e:
                 where = f" writing {e.filename}" if e.filename else ""
                 if e.errno in _RESOURCE_ERRNOS:
-                    raise fail(f"{e.strerror or e}{where}: nothing was replaced",
+                    raise fail(f"{e.strerror or e}{where}",
                                hint="free some space (or raise the limit) and run it again",
                                code="E-resource")
                 if e.filename is None:    # not a user's file (a library, a socket): a bug

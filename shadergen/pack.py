@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import os
 import re
 from dataclasses import dataclass
 from pathlib import Path
@@ -78,28 +79,62 @@ def build_pack(plan: Plan, entry=None) -> Pack:
                 Path(plan.scene.file).name, plan.scene.settings.get("error_budget"))
 
 
-def is_pack(folder: Path) -> bool:
-    """Does `folder` hold a shadergen pack (a manifest.json this tool wrote)? A manifest
+def _manifest_of(folder: Path) -> dict | None:
+    """The manifest of the pack in `folder`, if it holds one this tool wrote. A manifest
     that is not a regular file (a FIFO would block) is no pack's."""
     try:
         m = json.loads(read_regular(folder / "manifest.json", MAX_MANIFEST_BYTES))
     except (OSError, ValueError, RecursionError):
-        return False
-    return isinstance(m, dict) and str(m.get("generator", "")).startswith("shadergen ")
+        return None
+    ok = isinstance(m, dict) and str(m.get("generator", "")).startswith("shadergen ")
+    return m if ok else None
+
+
+def is_pack(folder: Path) -> bool:
+    """Does `folder` hold a shadergen pack (a manifest.json this tool wrote)?"""
+    return _manifest_of(folder) is not None
+
+
+def _foreign_files(folder: Path, manifest: dict, ignore: frozenset[str]) -> list[str]:
+    """Files in a pack's folder that its manifest does not name (whatever its schema calls
+    them: any string of the manifest that is the file's path counts): a user's, which a
+    rebuild would delete."""
+    named, stack = {"manifest.json", *ignore}, [manifest]
+    while stack:
+        v = stack.pop()
+        if isinstance(v, dict):
+            stack.extend(v.values())
+        elif isinstance(v, list):
+            stack.extend(v)
+        elif isinstance(v, str):
+            named.add(v)
+    return sorted(rel for d, _, files in os.walk(folder) for f in files
+                  if (rel := (Path(d) / f).relative_to(folder).as_posix()) not in named)
 
 
 def manifest_bytes(pack: Pack) -> bytes:
     return (json.dumps(pack.manifest(), indent=2, sort_keys=True) + "\n").encode()
 
 
-def check_replaceable(dest: Path) -> None:
-    """What dest holds is replaced only if it is empty or a shadergen pack: a build never
-    deletes a user's folder (E-not-a-pack, exit 2)."""
+def check_replaceable(dest: Path, ignore: frozenset[str] = frozenset()) -> None:
+    """What dest holds is replaced only if it is empty or a shadergen pack holding nothing
+    but its own files (and `ignore`, a depfile written into it): a build never deletes a
+    user's folder or a user's file put in a pack folder (E-not-a-pack, exit 2)."""
     real = dest.resolve() if dest.is_symlink() else dest
-    if real.exists() and not (real.is_dir() and (not any(real.iterdir()) or is_pack(real))):
+    if not real.exists() or (real.is_dir() and not any(real.iterdir())):
+        return
+    m = _manifest_of(real) if real.is_dir() else None
+    if m is None:
         raise fail(f"{dest} exists and is not a shadergen pack: refusing to replace it",
                    hint="choose an empty or new folder, or delete it yourself",
                    code="E-not-a-pack")
+    foreign = _foreign_files(real, m, ignore)
+    if foreign:
+        more = f" and {len(foreign) - 3} more" if len(foreign) > 3 else ""
+        raise fail(f"{dest} is a shadergen pack holding files it did not write "
+                   f"({', '.join(map(shown, foreign[:3]))}{more}): refusing to replace it",
+                   hint="move those files out of the pack folder (a rebuild would delete "
+                        "them), or delete them yourself", code="E-not-a-pack")
 
 
 def write_pack_files(pack: Pack, dest: Path, depfile: Path | None = None) -> Written:
@@ -108,7 +143,7 @@ def write_pack_files(pack: Pack, dest: Path, depfile: Path | None = None) -> Wri
     mtime, and a rebuild that changes nothing writes nothing (a depfile that will be
     written inside the folder afterwards does not count)."""
     dest = Path(dest)
-    check_replaceable(dest)
+    check_replaceable(dest, _inside(depfile, dest))
     files = {e.variant.file: e.file_spec() for e in pack.entries}
     files["manifest.json"] = manifest_bytes(pack)
     return write_folder(dest, files, _inside(depfile, dest))

@@ -344,10 +344,13 @@ def test_a_pack_folder_that_is_a_link_is_rebuilt_where_it_points(tmp_path):
     assert cli("build", SKIN, "--out", real).exit_code == 0
     (tmp_path / "out").mkdir()
     (tmp_path / "out/skin").symlink_to(real / "skin")
-    (real / "skin/stale.txt").write_text("from an older build")
-    assert cli("build", SKIN, "--out", tmp_path / "out").exit_code == 0
+    # a file of the older build that this one does not make goes (a file the older build's
+    # manifest does not name would be a user's, and is refused: tests/test_hardening_inputs)
+    assert (real / "skin/face/specular.cl").is_file()
+    assert cli("build", SKIN, "--out", tmp_path / "out", "--target", "glsl").exit_code == 0
     assert (tmp_path / "out/skin").is_symlink()
-    assert not (real / "skin/stale.txt").exists() and (real / "skin/manifest.json").is_file()
+    assert not (real / "skin/face/specular.cl").exists()
+    assert (real / "skin/manifest.json").is_file()
     assert sorted(p.name for p in real.iterdir()) == ["skin"]
 
 
