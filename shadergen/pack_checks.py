@@ -53,8 +53,11 @@ def _plain(text: str) -> bool:
 # by a backslash and sees comments as spaces, '%:' and '??=' spell '#' (digraph, trigraph).
 _CONTINUATION = re.compile(r"\\\r?\n")
 _COMMENT = re.compile(r"/\*.*?\*/|//[^\n]*", re.S)
-_READS_FILE = re.compile(r"^[ \t]*(?:#|%:|\?\?=)[ \t]*(include|include_next|import|embed)\b",
-                         re.M)
+_READS_FILE = re.compile(r"^[ \t]*(?:#|%:|\?\?=)[ \t]*(include|include_next|import|embed)\b"
+                         r"(?![ \t]*<\w+>[ \t]*(?://[^\n]*)?$)", re.M)
+# ... except a standard library header by its bare name (the C++ target's <cmath>, <cstdint>):
+# a name without '/' or '.' can only be one of the compiler's own headers, nothing of the
+# user's machine.
 
 
 def include_line(source: str) -> tuple[int, str] | None:

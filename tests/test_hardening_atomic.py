@@ -98,7 +98,7 @@ def _version(fd: int) -> str | None:
                    for d, _, fs in os.walk(root) for f in fs}
     except (OSError, ValueError):
         return None
-    if present != set(listed) | {"manifest.json"}:
+    if present != set(listed) | set(m.get("support", [])) | {"manifest.json"}:
         return None
     return "A" if m["targets"] == ["glsl", "opencl"] else "B"
 

@@ -78,11 +78,16 @@ def test_a_source_that_reads_another_file_is_refused_and_leaks_nothing(pack, tmp
 
 def test_include_spellings_are_found_and_ordinary_sources_pass():
     for line in INCLUDES:
-        assert include_line("float x;\n" + line.format(f="x") + "\n") is not None, line
+        assert include_line("float x;\n" + line.format(f="/tmp/x") + "\n") is not None, line
     clean = ('// #include in a line comment is not a directive\nfloat a = 1.0; // #include\n'
              'const char *s = "#include";\n#define INCLUDE 1\n#pragma unroll\n')
     assert include_line(clean) is None
     assert include_line("#version 450\n#line 3\nvoid main() {}\n") is None
+    # the C++ header's standard library headers, by bare name, are the compiler's own
+    assert include_line("#include <cmath>\n#include <cstdint>  // ints\n") is None
+    for bad in ("#include <../../etc/hostname>", "#include <cmath.h/../../x>",
+                "#include <cmath> junk", '#include "cmath"'):
+        assert include_line(bad + "\n") is not None, bad
 
 
 # -- a source that hangs or crashes the driver ----------------------------------------------
