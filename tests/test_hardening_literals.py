@@ -53,13 +53,17 @@ def test_the_edges_include_negative_zero_and_negatives():
     assert len({c[0] for c in got}) >= 20
 
 
-def _sources(target: str, only_signed: bool) -> list[tuple[str, str, str]]:
+def _sources(target: str, only_signed: bool,
+             limit: int | None = None) -> list[tuple[str, str, str]]:
     """(label, source, stage) of every edge case that the target emits (only_signed: one
     value spelled with a minus sign per parameter, the family's cause)."""
     out, seen = [], set()
-    for tech, param, value in cases():
+    # water_swamp's density first: the case #15 reported
+    for tech, param, value in sorted(cases(), key=lambda c: c[:2] != ("water_swamp", "density")):
         if only_signed and ("-" not in value or (tech, param) in seen):
-            continue                      # one signed value a parameter: the fast form
+            continue                      # one signed value a parameter
+        if limit is not None and len(seen) >= limit:
+            break
         seen.add((tech, param))
         t = techniques()[tech]
         if not targets()[target].emits(tech):
@@ -73,9 +77,9 @@ def _sources(target: str, only_signed: bool) -> list[tuple[str, str, str]]:
     return out
 
 
-def _compile_all(target: str, only_signed: bool) -> None:
+def _compile_all(target: str, only_signed: bool, limit: int | None = None) -> None:
     t: Target = targets()[target]
-    sources = _sources(target, only_signed)
+    sources = _sources(target, only_signed, limit)
     assert sources
     failed = []
     for label, source, stage in sources:
@@ -88,6 +92,12 @@ def _compile_all(target: str, only_signed: bool) -> None:
     assert not failed, "\n".join(failed[:10])
 
 
+def test_minus_zero_and_negative_values_compile_in_glsl():
+    # the fast form: the reported case and a few parameters that take negatives
+    _compile_all("glsl", only_signed=True, limit=8)
+
+
+@pytest.mark.slow
 def test_every_negative_or_minus_zero_value_compiles_in_glsl():
     _compile_all("glsl", only_signed=True)
 
