@@ -70,7 +70,7 @@ def dsl_cases(tmp: Path):
     yield "limit: materials", up_to(lambda n: materials(n) + scene, MAX_TOKENS), None
     yield "limit: one list", up_to(lambda n: "material m0 : skin {\n const c = [" +
                                    ",".join(["1.5"] * n) + "]\n}\n" + scene, MAX_TOKENS), None
-    yield "limit: comments", up_to(lambda n: "// a comment line\n" * n + materials(1) + scene,
+    yield "limit: comments", up_to(lambda n: "//c\n" * n + materials(1) + scene,
                                    MAX_TOKENS), None
     yield "limit: 30 syntax errors", up_to(
         lambda n: materials(n) + scene + "material bad : skin { s = x(a: ) }\n" * 30,

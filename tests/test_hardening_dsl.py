@@ -178,3 +178,14 @@ def test_materials_differing_only_in_case_are_refused(a, b):
 def test_materials_with_different_names_still_check():
     text = materials(2) + "scene s { use m0, m1 targets glsl }\n"
     assert errors(text) == [] or all(x.severity != "error" for x in errors(text))
+
+
+def test_an_import_over_the_file_token_limit_is_refused_at_the_import(tmp_path, monkeypatch,
+                                                                      fed):
+    monkeypatch.setattr(parser_mod, "MAX_TOKENS", 500)
+    monkeypatch.setattr(checker_mod, "MAX_TOKENS", 500)
+    (tmp_path / "big.sg").write_text(materials(20))          # 660 tokens
+    d = errors('import "big.sg"\n' + SCENE, str(tmp_path / "root.sg"))
+    big = [x for x in d if x.code == "E-too-large"]
+    assert big and "500 tokens" in big[0].message and big[0].span.line == 1
+    assert fed[0] < 100                                       # big.sg never reached lark

@@ -459,7 +459,11 @@ class _Loader:
             return err(f"the program with its imports exceeds {MAX_TOTAL_BYTES} bytes",
                        code="E-too-large")
         left = MAX_TOTAL_TOKENS - self.tokens
-        tokens = count_tokens(text, left)
+        tokens = count_tokens(text, min(left, MAX_TOKENS))   # one count for both limits
+        if tokens > MAX_TOKENS:
+            return err(f"imported file has more than {MAX_TOKENS} tokens, the limit for one "
+                       f"file", hint="split it into files joined with `import`",
+                       code="E-too-large")
         if tokens > left:
             return err(f"the program with its imports exceeds {MAX_TOTAL_TOKENS} tokens",
                        hint="the limit keeps a check within seconds (docs/dsl.md, Limits)",
