@@ -85,6 +85,8 @@ def _size(value: str | None):
     if value is None:
         return None
     try:
+        if not (value.isascii() and value.lower().count("x") == 1):   # int() reads ٣ as 3
+            raise ValueError
         w, h = (int(x) for x in value.lower().split("x"))
         if not (1 <= w <= 8192 and 1 <= h <= 8192):
             raise ValueError

@@ -213,3 +213,9 @@ def test_a_link_to_a_pack_replaces_the_pack_and_keeps_the_link(tmp_path):
     assert (out / "skin").is_symlink()
     assert sorted(p.name for p in (tmp_path / "packs/skin/face").iterdir()) == \
         ["specular.frag"]
+
+
+@pytest.mark.parametrize("size", ["٣x٣", "１６x１６", "16x16x16", "0x16", "8193x1"])
+def test_a_size_that_is_not_two_ascii_numbers_in_range_is_bad_input(size):
+    r = cli("validate", SKIN, "--size", size)
+    assert r.exit_code == 2 and "expected WIDTHxHEIGHT" in r.output, r.output
