@@ -91,6 +91,8 @@ def _version(fd: int) -> str | None:
     try:
         m = json.loads(_read(fd, "manifest.json"))
         listed = {v["file"]: v["sha256"] for v in m["variants"]}
+        listed.update((v["binary"]["file"], v["binary"]["sha256"])     # compiled forms
+                      for v in m["variants"] if v.get("binary"))
         for rel, sha in listed.items():
             if hashlib.sha256(_read(fd, rel)).hexdigest() != sha:
                 return None
