@@ -157,11 +157,11 @@ class IsolatedRunner(Runner):
     def run(self, req: RunRequest) -> dict:
         return self._call("run", req)
 
-    def filter_weights(self):
-        return self._call("filter_weights")
+    def filter_weights(self, *args):
+        return self._call("filter_weights", *args)
 
-    def subtexel_bits(self) -> int | None:
-        return self._call("subtexel_bits")
+    def subtexel_bits(self, *args) -> int | None:
+        return self._call("subtexel_bits", *args)
 
 
 _workers: dict[tuple[str, str | None, float], IsolatedRunner | BackendUnavailable] = {}
