@@ -306,31 +306,30 @@ def test_outputs_get_the_umasks_permissions_and_fmt_keeps_mode_and_links(tmp_pat
 
 
 def test_a_failed_pack_swap_leaves_the_old_pack(tmp_path, monkeypatch):
-    import os
+    import errno
 
     import shadergen.atomic as atomic
     assert cli("build", SKIN, "--out", tmp_path).exit_code == 0
     before = (tmp_path / "skin/manifest.json").read_bytes()
-    real_replace, calls = os.replace, []
+    scene = tmp_path / "skin.sg"
+    scene.write_text(Path(SKIN).read_text().replace("f0: 0.028", "f0: 0.03"))
 
-    def failing_second_replace(a, b):
-        calls.append((a, b))
-        if len(calls) == 2:
-            raise OSError(28, "No space left on device", str(b))
-        return real_replace(a, b)
-    monkeypatch.setattr(atomic.os, "replace", failing_second_replace)
-    r = cli("build", SKIN, "--out", tmp_path)
+    def no_space(tmp, dest):
+        raise OSError(errno.ENOSPC, "No space left on device", str(dest))
+    monkeypatch.setattr(atomic, "swap_in", no_space)
+    r = cli("build", scene, "--out", tmp_path)
     assert r.exit_code == 2 and "No space left" in r.output
     assert (tmp_path / "skin/manifest.json").read_bytes() == before
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["skin"]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["skin", "skin.sg"]
 
 
 def test_device_mistakes_are_said_not_silently_skipped():
     r = cli("validate", SKIN, "--device", "opencl=pocl:abc")
     assert r.exit_code == 2 and "expected NAME[:INDEX]" in r.output
+    # a malformed index in the environment is bad input (#15: exit 2, not a skip)
     r = shadergen_proc("validate", SKIN, "--backend", "opencl", "--require-backends",
                        env={"SHADERGEN_CL_DEVICE": "-1"})
-    assert r.returncode == 3 and "SHADERGEN_CL_DEVICE='-1' is not a device index" in r.stderr
+    assert r.returncode == 2 and "SHADERGEN_CL_DEVICE='-1' is not a device index" in r.stderr
 
 
 def test_validate_markdown_gives_one_row_per_technique():
@@ -347,10 +346,13 @@ def test_a_pack_folder_that_is_a_link_is_rebuilt_where_it_points(tmp_path):
     assert cli("build", SKIN, "--out", real).exit_code == 0
     (tmp_path / "out").mkdir()
     (tmp_path / "out/skin").symlink_to(real / "skin")
-    (real / "skin/stale.txt").write_text("from an older build")
-    assert cli("build", SKIN, "--out", tmp_path / "out").exit_code == 0
+    # a file of the older build that this one does not make goes (a file the older build's
+    # manifest does not name would be a user's, and is refused: tests/test_hardening_inputs)
+    assert (real / "skin/face/specular.cl").is_file()
+    assert cli("build", SKIN, "--out", tmp_path / "out", "--target", "glsl").exit_code == 0
     assert (tmp_path / "out/skin").is_symlink()
-    assert not (real / "skin/stale.txt").exists() and (real / "skin/manifest.json").is_file()
+    assert not (real / "skin/face/specular.cl").exists()
+    assert (real / "skin/manifest.json").is_file()
     assert sorted(p.name for p in real.iterdir()) == ["skin"]
 
 
