@@ -120,3 +120,20 @@ def skin_sss_table_weights(patterns, poisson) -> list[str]:
 @table("skin_sss_table_radius")
 def skin_sss_table_radius() -> float:
     return TABLE_RADIUS_MM
+
+
+# -- texture-space diffusion chain (skin_tsd_*) ---------------------------------------------
+
+def tsd_increments() -> list[float]:
+    """The variance each Gaussian step of the chain adds (GPU Gems 3 ch. 14.4: Gaussians
+    convolve by adding variances): v_0, v_1 - v_0, ..., v_5 - v_4 (mm^2)."""
+    v = [0.0] + [x for x, _ in SKIN_PROFILE]
+    return [b - a for a, b in zip(v[:-1], v[1:])]
+
+
+TSD_PASSES = 2 * len(SKIN_PROFILE)    # a u pass and a v pass per Gaussian
+
+
+@table("skin_tsd_increments")
+def skin_tsd_increments() -> list[str]:
+    return [format_float(float(np.float32(x))) for x in tsd_increments()]

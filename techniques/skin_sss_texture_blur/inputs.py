@@ -15,6 +15,12 @@ def _latlong(w, h):
     return 2 * np.pi * uu - np.pi, np.pi * vv - np.pi / 2
 
 
+def creases(lon, lat):
+    """The unwrap's fine dark creases, every 1/24 of u and 1/12 of v."""
+    u, v = (lon + np.pi) / (2 * np.pi), (lat + np.pi / 2) / np.pi
+    return (np.abs((u * 24) % 1 - 0.5) > 0.42) | (np.abs((v * 12) % 1 - 0.5) > 0.44)
+
+
 @generator("skin_texture_irradiance")
 def skin_texture_irradiance(w, h, rng):
     """Texture-space irradiance of the unit skin sphere (slide 58, "create object light buffer
@@ -25,9 +31,7 @@ def skin_texture_irradiance(w, h, rng):
     n = np.stack([np.cos(lat) * np.sin(lon), np.sin(lat), np.cos(lat) * np.cos(lon)], -1)
     l = np.array([2.0, 3.0, 4.0]) / np.linalg.norm([2.0, 3.0, 4.0])
     diff = np.maximum(n @ l, 0.0)[..., None] * np.array([1.0, 0.95, 0.9]) + 0.05
-    u, v = (lon + np.pi) / (2 * np.pi), (lat + np.pi / 2) / np.pi
-    crease = (np.abs((u * 24) % 1 - 0.5) > 0.42) | (np.abs((v * 12) % 1 - 0.5) > 0.44)
-    c = diff * np.where(crease, 0.3, 1.0)[..., None]
+    c = diff * np.where(creases(lon, lat), 0.3, 1.0)[..., None]
     c = c * (1 + 0.02 * rng.uniform(-1, 1, c.shape))
     return rgba(c)
 

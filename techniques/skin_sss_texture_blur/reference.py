@@ -6,8 +6,8 @@ from __future__ import annotations
 import numpy as np
 
 from shadergen.reference import reference, rgba
-from shadergen.reference.pixels import bilinear, pixel_grid
-from shadergen.tables.skin import gauss_bins
+from shadergen.reference.pixels import pixel_grid
+from shadergen.reference.skin_tsd import blur7
 
 
 @reference("skin_sss_texture_blur")
@@ -20,10 +20,6 @@ def skin_sss_texture_blur(inputs: dict, params: dict) -> dict:
     h, w = tex.shape[:2]
     x, y = pixel_grid(h, w)
     u, v = (x + 0.5) / w, (y + 0.5) / h
-    axis = 1 if params["vertical"] else 0
-    step = np.sqrt(params["variance"]) * params["world_per_mm"] * st[..., axis]
-    out = 0.0
-    for k, c in enumerate(gauss_bins()):
-        off = (k - 3) * step
-        out = out + c * (bilinear(tex, u, v + off) if axis else bilinear(tex, u + off, v))
-    return {"blurred": rgba(out[..., :3])}
+    vertical = bool(params["vertical"])
+    step = np.sqrt(params["variance"]) * params["world_per_mm"] * st[..., int(vertical)]
+    return {"blurred": rgba(blur7(tex, u, v, step, vertical))}
