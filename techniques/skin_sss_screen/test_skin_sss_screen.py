@@ -53,17 +53,21 @@ def test_the_taps_cover_the_annulus_with_equal_areas(patterns, poisson):
 
 
 def _sss_inputs(light_rgb, skin, depth=4.0):
-    """A light buffer with the skin bit set where `skin`, a constant-depth buffer."""
+    """A light buffer with the skin bit set where `skin`, its skin-premultiplied copy (what
+    skin_sss_premask writes), a constant-depth buffer."""
     h, w = skin.shape
     code = (np.full((h, w), 100) & ~1) | skin.astype(int)
     light = np.concatenate([light_rgb, (code / 255.0)[..., None]], -1)
+    m = skin.astype(float)[..., None]
+    masked = np.concatenate([light_rgb * m, m], -1)
     d = np.zeros((h, w, 4))
     d[..., 0] = depth
-    return {"light": light, "depth": d}
+    return {"light": light, "masked": masked, "depth": d}
 
 
+@pytest.mark.parametrize("exact", [False, True])
 @pytest.mark.parametrize("backend", sorted(targets()))
-def test_sss_keeps_light_from_outside_the_skin_out(backend):
+def test_sss_keeps_light_from_outside_the_skin_out(backend, exact):
     """Change every non-skin texel to something else: no skin pixel may change, yet taps of
     skin pixels do land on non-skin texels (so the mask has work to do)."""
     require_runner(targets()[backend].runner)
@@ -73,7 +77,7 @@ def test_sss_keeps_light_from_outside_the_skin_out(backend):
     rng = np.random.default_rng(3)
     rgb = rng.uniform(0.2, 1.0, (h, w, 3))
     other = np.where(skin[..., None], rgb, 40.0)
-    params = {"radius": 8.0, "world_per_mm": 0.05, "max_radius": 16.0}
+    params = {"radius": 8.0, "world_per_mm": 0.05, "max_radius": 16.0, "exact": exact}
     a = _sss_inputs(rgb, skin)
     b = _sss_inputs(other, skin)
     oa = api.run_technique("skin_sss_screen", a, params, backend=backend)["scattered"]
@@ -86,14 +90,15 @@ def test_sss_keeps_light_from_outside_the_skin_out(backend):
     assert np.max(ref[skin][:, :3]) > 2.0
 
 
+@pytest.mark.parametrize("exact", [False, True])
 @pytest.mark.parametrize("backend", sorted(targets()))
-def test_sss_weights_are_normalised_a_constant_light_stays_constant(backend):
+def test_sss_weights_are_normalised_a_constant_light_stays_constant(backend, exact):
     require_runner(targets()[backend].runner)
     h, w = 24, 40
     skin = np.ones((h, w), bool)
     skin[:, 30:] = False
     rgb = np.broadcast_to([0.5, 0.25, 0.75], (h, w, 3)).copy()
-    out = api.run_technique("skin_sss_screen", _sss_inputs(rgb, skin),
+    out = api.run_technique("skin_sss_screen", _sss_inputs(rgb, skin), {"exact": exact},
                             backend=backend)["scattered"]
     assert np.allclose(out[..., :3], rgb, atol=2e-6), backend
 
@@ -112,7 +117,8 @@ def _impulse_response(out, base):
     return e_out.sum((0, 1)) / e.sum((0, 1)), float(np.sum(e_out[..., 0] * dist) / np.sum(e_out[..., 0]))
 
 
-def test_sss_red_scatters_further_and_the_kernel_shrinks_with_distance():
+@pytest.mark.parametrize("exact", [False, True])
+def test_sss_red_scatters_further_and_the_kernel_shrinks_with_distance(exact):
     """An impulse of light on skin: red spreads out of the texel, blue (0.0064 mm^2 and
     0.0484 mm^2 Gaussians) stays; twice as far away (depth 8 instead of 4) the red response
     lies half as many pixels out."""
@@ -121,7 +127,8 @@ def test_sss_red_scatters_further_and_the_kernel_shrinks_with_distance():
     skin = np.ones((h, w), bool)
     rgb = np.full((h, w, 3), 0.125)                # exact in the float16 light buffer
     rgb[h // 2, w // 2] = 1.0
-    params = {"radius": 8.0, "world_per_mm": 0.05, "max_radius": 64.0, "patterns": 1}
+    params = {"radius": 8.0, "world_per_mm": 0.05, "max_radius": 64.0, "patterns": 1,
+              "exact": exact}
     near = api.run_technique("skin_sss_screen", _sss_inputs(rgb, skin, 4.0), params,
                              backend="opencl")["scattered"]
     far = api.run_technique("skin_sss_screen", _sss_inputs(rgb, skin, 8.0), params,
@@ -149,3 +156,80 @@ def test_sss_radius_follows_the_depth_slope():
     _, ppm2 = sx.sss_radius(depth, vals, h)
     assert np.all(ppm2[:, 4:6, 0] < 0.05 * ppm2[:, 0:2, 0])
     assert np.allclose(ppm2[:, 6:, 1], ppm[:, 6:, 1] * (4.0 + 0.2 * x[6:]) / (14.0 + 0.2 * x[6:]))
+
+
+# -- the seed's budget (exact = false) against the exact form ---------------------------------
+
+def test_the_weight_table_is_the_exact_forms_quadrature_at_8_mm():
+    """The table (tables/skin.py) against the 9 cells computed here from the profile's
+    integral: the centre cell's mass inside R/3 by numerical integration, each ring tap the
+    profile at its radius times pi R^2 / 9; normalised per channel and pattern."""
+    from shadergen.tables.skin import TABLE_RADIUS_MM, sss_weight_table
+    for patterns, poisson in ((1, False), (2, False), (4, True)):
+        taps, w = sss_weight_table(patterns, poisson)
+        assert taps.shape == (patterns, 8, 2) and w.shape == (patterns, 9, 3)
+        assert np.allclose(taps, sx.sss_taps(patterns, poisson), atol=1e-7)
+        rr = TABLE_RADIUS_MM
+        r = np.linspace(0.0, rr / 3, 200001)
+        core = np.trapezoid(2 * np.pi * r[:, None] * sx.profile(r), r, axis=0)
+        ring = np.pi * rr * rr / 9 * sx.profile(np.hypot(taps[..., 0], taps[..., 1]) * rr)
+        want = np.concatenate([np.broadcast_to(core, (patterns, 1, 3)), ring], 1)
+        want = want / want.sum(1, keepdims=True)
+        assert np.allclose(w, want, rtol=1e-5, atol=1e-9)
+        assert np.allclose(w.sum(1), 1.0, atol=1e-6)
+
+
+@pytest.mark.parametrize("backend", sorted(targets()))
+def test_the_table_form_is_the_exact_form_where_they_agree(backend):
+    """Constant depth (both footprints equal), an 8 mm kernel under max_radius: the 9-tap
+    table with one linear tap of the premultiplied light gives the exact form's masked
+    quadrature, up to the table's float32 rounding -- on the backend, both forms."""
+    require_runner(targets()[backend].runner)
+    h, w = 32, 48
+    y, x = np.mgrid[0:h, 0:w]
+    skin = (x - 24) ** 2 + (y - 16) ** 2 < 13 ** 2
+    rgb = np.random.default_rng(5).uniform(0.1, 1.0, (h, w, 3))
+    inp = _sss_inputs(rgb, skin)
+    params = {"radius": 8.0, "world_per_mm": 0.05, "max_radius": 16.0}
+    table = api.run_technique("skin_sss_screen", inp, params | {"exact": False},
+                              backend=backend)["scattered"]
+    exact = api.run_technique("skin_sss_screen", inp, params | {"exact": True},
+                              backend=backend)["scattered"]
+    assert np.max(np.abs(table - exact)) < 2e-6, backend
+    # on a depth slope they part: the table form's footprint is the larger axis's
+    inp["depth"] = inp["depth"].copy()
+    inp["depth"][..., 0] += 0.05 * x
+    table = api.run_technique("skin_sss_screen", inp, params | {"exact": False},
+                              backend=backend)["scattered"]
+    exact = api.run_technique("skin_sss_screen", inp, params | {"exact": True},
+                              backend=backend)["scattered"]
+    assert np.max(np.abs(table - exact)) > 1e-3
+
+
+def test_the_table_form_is_the_seeds_budget():
+    """exact = false computes no exp and takes one linear tap per ring offset; the exact form
+    evaluates the profile (exp) per pixel and builds each tap from fetches."""
+    from shadergen.render import technique_text
+    cheap = technique_text(api._variant("skin_sss_screen", "glsl", {"exact": False}))
+    full = technique_text(api._variant("skin_sss_screen", "glsl", {"exact": True}))
+    cheap, full = "".join(cheap), "".join(full)
+    assert "exp(" not in cheap and "skin_sss_tap" not in cheap
+    assert cheap.count("sample_linear(masked") == 1 and "for (int i = 0; i < 8; i++)" in cheap
+    assert "exp(" in full and "skin_sss_tap(light" in full and "sample_linear" not in full
+
+
+def test_the_table_forms_radius_is_isotropic_and_squeezed():
+    """The mip-level footprint: one pixel radius for both axes, from the larger footprint;
+    close up the kernel is squeezed to max_radius pixels (the weights stay the table's)."""
+    h, w = 8, 8
+    x = np.arange(w, dtype=float)
+    depth = np.zeros((h, w, 4))
+    depth[..., 0] = 4.0 + 0.2 * x
+    vals = {n: p.default for n, p in techniques()["skin_sss_screen"].params.items()}
+    fx, fy = sx.footprint(depth, vals, h)
+    assert np.all(fx > fy)
+    rpx = sx.table_radius_px(depth, vals, h)
+    assert np.allclose(rpx, np.minimum(vals["radius"] * vals["world_per_mm"] / fx,
+                                       vals["max_radius"]))
+    depth[..., 0] = 0.05                                   # close up: squeezed
+    assert np.all(sx.table_radius_px(depth, vals, h) == vals["max_radius"])
