@@ -1,7 +1,7 @@
 """Skin specular models (catalogue section 5, seed slides 53-57): KSK and Cook-Torrance against
 their closed forms (written here with acos/tan, as the sources do) and zero where they must be;
 the two are different models and read the region map. The example scene of the rest of section
-5 (examples/skin_extra.sg, all six techniques) is validated here on every target it declares;
+5 (examples/skin_extra.sg, all ten techniques) is validated here on every target it declares;
 each technique's validation on every target is covered by tests/test_catalogue.py too."""
 from __future__ import annotations
 
@@ -14,8 +14,9 @@ from shadergen.testing import EXAMPLES, require_runner
 from shadergen import api
 from shadergen.target import targets
 
-TECHNIQUES = ["skin_ksk_specular", "skin_cook_torrance", "skin_sss_screen",
-              "skin_sss_texture_blur", "skin_translucency_thickness", "skin_translucency_shadow"]
+TECHNIQUES = ["skin_ksk_specular", "skin_cook_torrance", "skin_sss_premask", "skin_sss_screen",
+              "skin_sss_texture_blur", "skin_tsd_irradiance", "skin_tsd_blur", "skin_tsd_combine",
+              "skin_translucency_thickness", "skin_translucency_shadow"]
 
 
 def test_the_example_scene_validates_on_every_target():
