@@ -79,21 +79,40 @@ def square_ring(k: int) -> np.ndarray:
     return np.round(np.stack([r * c, r * s], -1), 12)
 
 
+def texel_footprint(n: int) -> np.ndarray:
+    """The n integer texel offsets nearest the centre (the centre left out), by distance then
+    angle from +x: the 8 of a 3x3 neighbourhood for n = 8, the plus then the cross. For
+    patterns without filtering (slide 8): every sample lands on a texel centre."""
+    r = int(math.ceil(math.sqrt(n))) + 1
+    pts = [(x, y) for y in range(-r, r + 1) for x in range(-r, r + 1) if (x, y) != (0, 0)]
+    pts.sort(key=lambda p: (p[0] ** 2 + p[1] ** 2, math.atan2(p[1], p[0]) % (2 * math.pi)))
+    return np.array(pts[:n], np.float64)
+
+
+def interleave(pts: np.ndarray, k: int) -> np.ndarray:
+    """k patterns from a footprint: points sorted by angle, pattern j takes ranks j, j + k,
+    ..., so each pattern spans every direction and the k together cover it once."""
+    order = np.argsort(np.arctan2(pts[:, 1], pts[:, 0]) % (2 * math.pi), kind="stable")
+    pts = pts[order]
+    return np.stack([pts[j::k] for j in range(k)])
+
+
 @functools.cache
 def alternating_table(k: int, m: int, kind: str) -> np.ndarray:
     """k patterns of m taps, (k, m, 2): a footprint of k*m points cut into k interleaved
     patterns (points sorted by angle, pattern j takes ranks j, j + k, j + 2k, ...), so each
     pattern spans every direction and the k together cover the whole footprint once.
-    kind: uniform | poisson (a disc table of k*m points) | square_ring (m = 4, slide 11)."""
+    kind: uniform | poisson (a disc table of k*m points) | square_ring (m = 4, slide 11) |
+    texel (the k*m nearest integer texel offsets, texel_footprint)."""
     if kind == "square_ring":
         if m != 4:
             raise ValueError("square_ring patterns have 4 taps (slide 11)")
         pts = square_ring(k)
+    elif kind == "texel":
+        pts = texel_footprint(k * m)
     else:
         pts = disk_table(k * m, kind)
-    order = np.argsort(np.arctan2(pts[:, 1], pts[:, 0]) % (2 * math.pi), kind="stable")
-    pts = pts[order]
-    return np.stack([pts[j::k] for j in range(k)]).astype(np.float32).astype(np.float64)
+    return interleave(pts, k).astype(np.float32).astype(np.float64)
 
 
 def pattern_stride(k: int) -> int:
@@ -117,6 +136,13 @@ def jitter_disk(n, kind) -> list[str]:
 def jitter_alternating(k, m, kind) -> list[str]:
     """alternating_table spelled as dialect vec2 literals, index = pattern * m + tap."""
     return _spell(alternating_table(int(k), int(m), str(kind)))
+
+
+@table("jitter_alternating_texel")
+def jitter_alternating_texel(k, m) -> list[str]:
+    """The texel patterns as ivec2 literals, index = pattern * m + tap."""
+    return [f"ivec2({int(x)}, {int(y)})"
+            for x, y in alternating_table(int(k), int(m), "texel").reshape(-1, 2)]
 
 
 @table("jitter_pattern_stride")
