@@ -23,7 +23,8 @@ def test_the_example_scene_validates_on_both_backends():
     report = api.validate_file(EXAMPLES / "glass.sg")
     assert report.ok, report.failures
     assert sorted({c.technique for c in report.cases}) == sorted(TECHNIQUES)
-    assert report.ran == len(scene_targets) * len(TECHNIQUES)
+    assert report.ran == len(scene_targets) * len(report.cases)      # every case on every target
+    assert len(report.cases) == len(TECHNIQUES) + 1     # two glass_fresnel: clear, translucent
 
 
 def _plane(w: int, h: int, depth: float, proj=(2.0, 2.0)) -> np.ndarray:
@@ -74,3 +75,22 @@ def test_fresnel_mix_normal_vs_grazing_incidence(backend):
     # Grazing: F -> 1 (cos is ~1e-3 off 0 after the float16 normal: F >= 0.99) -- reflection.
     assert np.max(np.abs(glass - refl)[grazing]) < 0.01
     assert np.mean(np.abs(glass - refr)[grazing]) > 0.1
+
+
+@pytest.mark.parametrize("backend", ["glsl", "opencl"])
+def test_translucency_reads_the_refraction_from_the_blurred_back_buffer(backend):
+    """Slide 31: translucency 0 is the clear glass; more reads the refraction from coarser
+    pyramid levels, so local contrast under the glass drops while the reflection (roughness,
+    Fresnel) is untouched where the glass reflects everything."""
+    require_runner(backend)
+    inputs = api.default_inputs("glass_fresnel", (96, 64))
+    base = {"proj": [2.0 * 64 / 96, 2.0], "tint": [1.0, 1.0, 1.0]}
+    clear = api.run_technique("glass_fresnel", inputs, base | {"translucency": 0.0},
+                              backend)["color"]
+    milky = api.run_technique("glass_fresnel", inputs, base | {"translucency": 1.0},
+                              backend)["color"]
+    cov = inputs["normal"][..., 3] > 0.99
+    both = cov[:, 1:] & cov[:, :-1]
+    contrast = lambda img: np.abs(np.diff(img[..., :3], axis=1))[both].mean()
+    assert contrast(milky) < 0.7 * contrast(clear)
+    assert np.array_equal(milky[~cov], clear[~cov])
