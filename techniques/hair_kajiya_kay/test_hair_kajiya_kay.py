@@ -23,8 +23,9 @@ def test_the_example_scene_validates_on_every_backend():
     report = api.validate_file(EXAMPLES / "hair.sg")
     assert report.ok, report.failures
     assert sorted({c.technique for c in report.cases}) == [
-        "hair_kajiya_kay", "hair_smart_blur", "hair_ward", "hair_ward_pass", "screen_door"]
-    assert report.ran == 3 * 6
+        "hair_kajiya_kay", "hair_light_select", "hair_smart_blur", "hair_ward", "hair_ward_pass",
+        "hair_ward_selected", "screen_door"]
+    assert report.ran == 3 * 8
 
 
 def _tangents(ang):
