@@ -73,7 +73,7 @@ def test_the_pyramid_pass_appears_in_the_graph(packs):
     edges = {(tuple(e["from"]), e["technique"], e["to"]) for e in info["graph"]}
     assert edges == {(("scene.pyramid",), "pyramid_downsample", to)
                      for to in ("chrome.reflection", "window.transparency",
-                                "frosted.transparency")}
+                                "frosted_window.transparency", "frosted.transparency")}
     readers = {p["technique"] for p in info["programs"] if p["requires"]}
     assert readers == {"reflection_spheremap", "glass_fresnel", "translucency_lerp"}
 
