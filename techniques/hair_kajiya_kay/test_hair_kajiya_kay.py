@@ -13,7 +13,7 @@ from shadergen import api
 from shadergen.target import targets
 from shadergen.techniques._testing.hair_strands import W, H, flat
 
-BACKENDS = ["glsl", "glsl_es", "opencl"]       # the example scene's targets
+BACKENDS = ["glsl", "glsl_es", "opencl", "vulkan"]       # the example scene's targets
 ANG = np.linspace(-np.pi, np.pi, W)
 
 
@@ -25,7 +25,7 @@ def test_the_example_scene_validates_on_every_backend():
     assert sorted({c.technique for c in report.cases}) == [
         "hair_kajiya_kay", "hair_light_select", "hair_smart_blur", "hair_ward", "hair_ward_pass",
         "hair_ward_selected", "screen_door"]
-    assert report.ran == 3 * 8
+    assert report.ran == len(BACKENDS) * 8
 
 
 def _tangents(ang):
