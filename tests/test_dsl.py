@@ -483,3 +483,10 @@ def test_errors_are_never_lost_behind_many_warnings():
         check_source(src, "many_warnings.sg")
     assert [d.code for d in ei.value.diagnostics if d.severity == "error"] == ["E-unknown-material"]
     assert "more diagnostic(s) not shown" in ei.value.diagnostics[-1].message
+
+
+def test_the_examples_are_in_the_canonical_layout():
+    """`shadergen fmt --check examples/*.sg` passes: the examples are what users copy."""
+    for path in sorted((ROOT / "examples").glob("*.sg")):
+        text = path.read_text()
+        assert format_source(text, str(path)) == text, f"run: shadergen fmt {path}"
