@@ -25,8 +25,17 @@ def reference(name: str):
     return deco
 
 
+# The dialect's safe_normalize (targets/_shared/guards.j2, SG_NORM2_MIN): a vector with
+# |v|^2 <= NORM2_MIN (a sky pixel's zero normal, a denormal, a light at the shaded point)
+# normalises to the zero vector; the technique's formula then gives its neutral value.
+NORM2_MIN = 1e-12
+
+
 def normalize(v: np.ndarray) -> np.ndarray:
-    return v / np.linalg.norm(v, axis=-1, keepdims=True)
+    v = np.asarray(v, np.float64)
+    n2 = np.sum(v * v, axis=-1, keepdims=True)
+    ok = n2 > NORM2_MIN
+    return np.where(ok, v / np.sqrt(np.where(ok, n2, 1.0)), 0.0 * v)
 
 
 def dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:

@@ -27,10 +27,16 @@ def _surface(inputs: dict, params: dict):
     return n, p
 
 
+# skin_cook_torrance's and skin_ksk_specular's declared roughness range (technique.toml)
+ROUGHNESS_RANGE = (0.1, 1.0)
+
+
 def _rho_m(inputs: dict, params: dict):
     if params["use_map"]:
+        # the map's roughness is held to the roughness parameter's declared range, as the
+        # templates do: m = 0 (an 8-bit 0) is a mirror, whose Beckmann D has no value
         rmap = inputs["region_map"].astype(np.float64)
-        return rmap[..., 0], rmap[..., 1]
+        return rmap[..., 0], np.clip(rmap[..., 1], *ROUGHNESS_RANGE)
     return np.float64(params["rho_s"]), np.float64(params["roughness"])
 
 

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from . import normalize
 from .optics import refract            # Snell's law in vector form
 from .texture import pixel_uv, sample_linear
 
@@ -25,9 +26,9 @@ class Camera:
     def __init__(self, params: dict, h: int, w: int):
         self.eye = np.asarray(params["eye"], float)
         f = np.asarray(params["look_at"], float) - self.eye
-        self.fwd = f / np.linalg.norm(f)
+        self.fwd = normalize(f)
         r = np.cross(self.fwd, [0.0, 1.0, 0.0])
-        self.right = r / np.linalg.norm(r)
+        self.right = normalize(r)
         self.up = np.cross(self.right, self.fwd)
         self.scale = np.array([params["focal"] * h / w, params["focal"]])
 
@@ -57,9 +58,9 @@ class WaterPixel:
         self.water = s[..., 3] > 0.0
         self.p = s[..., :3]
         i = self.p - self.cam.eye
-        self.i = i / np.linalg.norm(i, axis=-1, keepdims=True)
+        self.i = normalize(i)
         nh = inputs["normal"].astype(np.float64)
-        self.n = nh[..., :3] / np.linalg.norm(nh[..., :3], axis=-1, keepdims=True)
+        self.n = normalize(nh[..., :3])
         self.height = nh[..., 3]
         self.d = inputs["depth"].astype(np.float64)
         self.uv = pixel_uv(h, w)

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from shadergen.reference import reference
+from shadergen.reference import normalize, reference
 from shadergen.reference.jitter_gather import gather, table_kind
 from shadergen.reference.pixels import pixel_grid, pixel_hash
 from shadergen.tables.jitter import disk_table
@@ -23,7 +23,7 @@ def jitter_disk_blur(inputs: dict, params: dict) -> dict:
     x, y = pixel_grid(h, w)
     if params["noise_rotation"]:
         c = inputs["noise"][..., :2].astype(np.float64) * 2 - 1
-        c = c / np.linalg.norm(c, axis=-1, keepdims=True)
+        c = normalize(c)
         cos, sin = c[..., 0], c[..., 1]
     else:
         t = 2 * np.pi * pixel_hash(x, y)

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from shadergen.reference import reference
+from shadergen.reference import normalize, reference
 from shadergen.reference.semi_layers import f64, pixel_grid
 
 
@@ -14,7 +14,7 @@ def semi_checker_gbuffer(inputs: dict, params: dict) -> dict:
     h, w = sn.shape[:2]
     xx, yy = pixel_grid(h, w)
     drawn = (((xx + yy) % 2) == params["phase"]) & (sn[..., 3] >= 0.5)
-    n = sn[..., :3] / np.linalg.norm(sn[..., :3], axis=-1, keepdims=True)
+    n = normalize(sn[..., :3])
     albedo = np.stack([np.ones((h, w))] * 3 + [sp[..., 0]], -1)
     normal = np.concatenate([n * 0.5 + 0.5, sp[..., 1:2]], -1)
     keep = drawn[..., None]

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from shadergen.reference import reference
+from shadergen.reference import normalize, reference
 from shadergen.reference.semi_layers import f64, pixel_grid, quad_position
 from shadergen.tables.semi import LAYER_PATTERNS
 
@@ -16,7 +16,7 @@ def semi_layers_gbuffer(inputs: dict, params: dict) -> dict:
     xx, yy = pixel_grid(h, w)
     owner = np.asarray(LAYER_PATTERNS[params["pattern"]][1])[quad_position(xx, yy)]
     drawn = ((owner == params["layer"]) & (sn[..., 3] >= 0.5))[..., None]
-    n = sn[..., :3] / np.linalg.norm(sn[..., :3], axis=-1, keepdims=True)
+    n = normalize(sn[..., :3])
     albedo = np.concatenate([np.ones((h, w, 3)), sp[..., 0:1]], -1)
     normal = np.concatenate([n * 0.5 + 0.5, sp[..., 1:2]], -1)
     return {"albedo": np.where(drawn, albedo, 0.0), "normal": np.where(drawn, normal, 0.0)}

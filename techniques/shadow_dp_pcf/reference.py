@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from shadergen.reference import reference
+from shadergen.reference import normalize, reference
 from shadergen.reference.pixels import pattern_index, pixel_grid, pixel_hash
 from shadergen.tables.jitter import alternating_table
 
@@ -28,7 +28,7 @@ def _taps(inputs: dict, params: dict):
     th, tw = smap.shape[:2]
     d = p - np.asarray(params["light_pos"], np.float64)
     dist = np.linalg.norm(d, axis=-1)
-    v = d / dist[..., None]
+    v = normalize(d)             # zero where P is the light (the dialect's safe_normalize)
     front = v[..., 2] <= 0
     uv = paraboloid_uv(v)
     depth = dist / params["far"] - params["bias"]

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from shadergen.reference import reference, rgba
+from shadergen.reference import normalize, reference, rgba
 from shadergen.reference.pixels import bilinear
 from shadergen.reference.skin_common import _surface, _vec, transmit
 
@@ -18,7 +18,7 @@ def shadow_thickness(inputs: dict, params: dict) -> np.ndarray:
     _, p = _surface(inputs, params)
     d = p - _vec(params, "light_pos")
     dist = np.linalg.norm(d, axis=-1)
-    v = d / dist[..., None]
+    v = normalize(d)             # zero where P is the light (the dialect's safe_normalize)
     s = v[..., :2] / (1.0 + np.abs(v[..., 2:3])) * 0.5 + 0.5     # Brabec et al. 2002
     sm = bilinear(inputs["shadow_map"], s[..., 0], s[..., 1])
     d_in = params["far"] * np.where(v[..., 2] <= 0, sm[..., 0], sm[..., 1])
@@ -31,7 +31,7 @@ def shadow_sensitivity(inputs: dict, params: dict) -> float:
     techniques/skin_translucency_shadow/technique.toml, multiplies it by the uv error)."""
     _, p = _surface(inputs, params)
     d = p - _vec(params, "light_pos")
-    v = d / np.linalg.norm(d, axis=-1, keepdims=True)
+    v = normalize(d)
     s = v[..., :2] / (1.0 + np.abs(v[..., 2:3])) * 0.5 + 0.5
     sm = inputs["shadow_map"].astype(np.float64)
     h, w = sm.shape[:2]

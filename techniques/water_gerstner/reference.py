@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from shadergen.reference import reference, rgba
+from shadergen.reference import normalize, reference, rgba
 
 
 # -- Gerstner waves ----------------------------------------------------------------------
@@ -64,5 +64,5 @@ def gerstner(xy: np.ndarray, depth: np.ndarray, params: dict):
 def water_gerstner(inputs: dict, params: dict) -> dict:
     g = inputs["grid"].astype(np.float64)
     p, nrm, f = gerstner(g[..., :2], g[..., 2], params)
-    n = nrm / np.linalg.norm(nrm, axis=-1, keepdims=True)
+    n = normalize(nrm)
     return {"position": np.concatenate([p, f[..., None]], -1), "normal": rgba(n)}

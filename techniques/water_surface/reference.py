@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from shadergen.reference import reference, rgba
+from shadergen.reference import normalize, reference, rgba
 from shadergen.reference.optics import schlick   # Schlick 1994 from an IOR
 from shadergen.reference.rgbm import rgbm_decode
 from shadergen.reference.texture import sample_linear
@@ -17,9 +17,9 @@ def sun_specular(r: np.ndarray, params: dict) -> np.ndarray:
     """Mean of `lobes` Phong lobes pow(saturate(R.L_k), shininess) with L_k on a ring of
     sun_radius (small-angle offset, renormalized) around the sun direction."""
     sun = np.asarray(params["sun_dir"], float)
-    sun = sun / np.linalg.norm(sun)
+    sun = normalize(sun)
     t1 = np.cross(sun, [0.0, 1.0, 0.0])
-    t1 = t1 / np.linalg.norm(t1)
+    t1 = normalize(t1)
     t2 = np.cross(t1, sun)
     k = int(params["lobes"])
     radius = 0.0 if k == 1 else params["sun_radius"]
@@ -27,7 +27,7 @@ def sun_specular(r: np.ndarray, params: dict) -> np.ndarray:
     for j in range(k):
         a = 2.0 * np.pi * j / k
         lk = sun + radius * (np.cos(a) * t1 + np.sin(a) * t2)
-        lk = lk / np.linalg.norm(lk)
+        lk = normalize(lk)
         total = total + np.clip(r @ lk, 0.0, 1.0) ** params["shininess"]
     return total / k
 

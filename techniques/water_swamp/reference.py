@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from shadergen.reference import reference, rgba
+from shadergen.reference import normalize, reference, rgba
 from shadergen.reference.optics import refract, schlick   # Snell's law; Schlick 1994 from an IOR
 from shadergen.reference.rgbm import rgbm_decode
 from shadergen.reference.texture import pixel_uv, sample_linear
@@ -21,9 +21,9 @@ def water_swamp(inputs: dict, params: dict) -> dict:
     bb, blur = inputs["backbuffer"].astype(np.float64), inputs["swamp_blur"].astype(np.float64)
     p = s[..., :3]
     i = p - cam.eye
-    i = i / np.linalg.norm(i, axis=-1, keepdims=True)
+    i = normalize(i)
     nrm = inputs["normal"][..., :3].astype(np.float64)
-    nrm = nrm / np.linalg.norm(nrm, axis=-1, keepdims=True)
+    nrm = normalize(nrm)
     path = inputs["depth"][..., 3:4].astype(np.float64)
     ior = params["ior"]
     uv = cam.project(p + path * refract(i, nrm, 1.0 / ior))
@@ -41,7 +41,7 @@ def water_swamp(inputs: dict, params: dict) -> dict:
                              float(params["reflection_range"]))
     f = schlick(np.clip(-np.sum(nrm * i, -1), 0.0, 1.0), ior)[..., None]
     l = np.asarray(params["sun_dir"], float)
-    spec = np.clip(r @ (l / np.linalg.norm(l)), 0.0, 1.0)[..., None] ** params["shininess"]
+    spec = np.clip(r @ (normalize(l)), 0.0, 1.0)[..., None] ** params["shininess"]
     col = under * (1 - f) + refl * f + sun * spec * np.asarray(params["sun_color"], float)
     water = (s[..., 3] > 0.0)[..., None]
     return {"color": rgba(np.where(water, col, bb[..., :3]))}

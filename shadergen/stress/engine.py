@@ -1,0 +1,224 @@
+"""Run a technique's stress cases on every backend and judge them.
+
+Per parameter set: one input image holding every planted case (cases.py), the float64
+reference, then each backend's program (built once with every parameter that may be a
+uniform as one, so the drawn sets reuse it) on those inputs. A value fails when it is
+NaN/Inf where the reference is finite, outside the output's declared range, or further than
+the technique's tolerance from the reference (or from another backend). The tolerance is
+declared for outputs of magnitude <= 1 (each technique.toml's reason); float error is
+relative, so the stress scales it by max(1, |reference|): drawn light colours of 64 make
+outputs of 64, whose float32 step alone is 8e-6.
+"""
+from __future__ import annotations
+
+import math
+import time
+import warnings
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from ..catalog import Technique
+from ..inputs import make_inputs
+from ..plan import uniform_name
+from ..reference import REFERENCES
+from ..runners import BackendUnavailable, CompileError, get_runner
+from ..runners.base import EXACT_FILTERING, RunRequest
+from .cases import Plant, param_sets, plant_inputs, plants
+from .domain import domain_of
+
+DEFAULT_SIZE = (32, 32)
+
+
+@dataclass
+class Failure:
+    technique: str
+    where: str                   # material.slot, or the technique's name
+    set_label: str
+    params: dict
+    check: str                   # backend, "a~b", or "reference"
+    output: str
+    why: str                     # "NaN", "Inf", "error", "range", "reference NaN", ...
+    error: float                 # scaled error (inf: non-finite)
+    pixel: tuple[int, int] | None = None
+    channel: int = 0
+    got: float | None = None
+    want: float | None = None
+    case: str = ""               # the planted case at the pixel ("" = generated input)
+    texels: dict = field(default_factory=dict)   # input -> its texel at the pixel
+    count: int = 0               # values failing this way in this set
+    seed: int = 0
+
+    def to_json(self) -> dict:
+        def num(x):
+            return None if x is None or not math.isfinite(x) else float(x)
+        return {"technique": self.technique, "where": self.where, "set": self.set_label,
+                "params": self.params, "check": self.check, "output": self.output,
+                "why": self.why, "error": num(self.error), "count": self.count,
+                "pixel": list(self.pixel) if self.pixel else None, "channel": self.channel,
+                "got": num(self.got) if self.got is not None else None,
+                "got_text": repr(self.got), "want": num(self.want), "case": self.case,
+                "texels": self.texels, "seed": self.seed}
+
+
+@dataclass
+class TechniqueResult:
+    technique: str
+    where: str
+    sets: int = 0
+    cases: int = 0               # planted cases x sets (each also runs the generated image)
+    values: int = 0              # output values checked, every backend
+    nonfinite: dict = field(default_factory=dict)   # backend -> NaN/Inf count
+    worst: dict = field(default_factory=dict)        # backend -> worst scaled error / tol
+    failures: list[Failure] = field(default_factory=list)
+    skipped: dict = field(default_factory=dict)      # backend -> why
+    seconds: float = 0.0
+
+    @property
+    def ok(self) -> bool:
+        return not self.failures
+
+    def to_json(self) -> dict:
+        return {"technique": self.technique, "where": self.where, "ok": self.ok,
+                "sets": self.sets, "cases": self.cases, "values": self.values,
+                "nonfinite": self.nonfinite, "worst_over_tolerance": self.worst,
+                "skipped": self.skipped,
+                "failures": [f.to_json() for f in self.failures]}
+
+
+def _case_at(cases: list[Plant], x: int, y: int) -> str:
+    for c in cases:
+        if c.block[0] <= x <= c.block[0] + 1 and c.block[1] <= y <= c.block[1] + 1:
+            return c.label
+    return ""
+
+
+def _texels(t: Technique, inputs: dict, x: int, y: int) -> dict:
+    out = {}
+    for n, spec in t.inputs.items():
+        a = inputs[n]
+        yy, xx = min(int(y * spec.scale), a.shape[0] - 1), min(int(x * spec.scale), a.shape[1] - 1)
+        out[n] = [float(v) for v in a[yy, xx]]
+    return out
+
+
+def _judge(t, where, label, params, check, output, got, want, tol, channels, cases, inputs,
+           seed, lo_hi=None, pair=False):
+    """The worst failing value of `got` against `want` as one Failure (None if none)."""
+    c = np.asarray(got, np.float64)[..., :channels]
+    r = np.asarray(want, np.float64)[..., :channels]
+    rf, cf = np.isfinite(r), np.isfinite(c)
+    with np.errstate(invalid="ignore", over="ignore"):
+        scale = np.maximum(1.0, np.abs(r))
+        if pair:
+            scale = np.maximum(scale, np.abs(c))
+        err = np.where(rf & cf, np.abs(c - r) / np.where(rf & cf, scale, 1.0), 0.0)
+    bad_nf = (rf & ~cf) | ((~rf & cf) if pair else False)
+    bad = bad_nf | (err > tol)
+    if lo_hi is not None and not pair:
+        with np.errstate(invalid="ignore"):
+            bad |= cf & ((c < lo_hi[0]) | (c > lo_hi[1]))
+    n = int(np.count_nonzero(bad))
+    if not n:
+        return None, float(err.max(initial=0.0)) / tol
+    score = np.where(bad_nf, np.inf, np.where(bad, err + 1.0, err))
+    y, x, ch = np.unravel_index(int(np.argmax(score)), score.shape)
+    g, w_ = float(c[y, x, ch]), float(r[y, x, ch])
+    why = ("NaN" if math.isnan(g) else "Inf") if not math.isfinite(g) else \
+        ("NaN/Inf in the other" if not math.isfinite(w_) else
+         "out of range" if err[y, x, ch] <= tol else "error")
+    return Failure(t.name, where, label, params, check, output, why,
+                   math.inf if bad_nf[y, x, ch] else float(err[y, x, ch]), (int(x), int(y)),
+                   int(ch), g, w_, _case_at(cases, x, y), _texels(t, inputs, x, y), n,
+                   seed), math.inf if n and bad_nf.any() else float(err.max()) / tol
+
+
+def stress_technique(t: Technique, variants: dict, base: dict, count: int = 8, seed: int = 0,
+                     size: tuple[int, int] | None = None, where: str = "",
+                     defines: tuple[str, ...] = ()) -> TechniqueResult:
+    """Stress `t` on `variants` (target name -> (Variant, source), every uniform-able
+    parameter a uniform), around the parameter values `base`."""
+    t0 = time.perf_counter()
+    size = tuple(size or (max(DEFAULT_SIZE[0], t.min_size[0]), max(DEFAULT_SIZE[1], t.min_size[1])))
+    where = where or t.name
+    res = TechniqueResult(t.name, where)
+    domain = domain_of(t)
+    cases = plants(t, domain, size)
+    generated = make_inputs(t.inputs, size, seed)
+    runners = {}
+    for name, (v, _) in variants.items():
+        try:
+            runners[name] = get_runner(v.target.runner)
+        except BackendUnavailable as e:
+            res.skipped[name] = str(e)
+    for label, params in param_sets(t, base, domain, count, seed):
+        res.sets += 1
+        res.cases += len(cases)
+        inputs = plant_inputs(t, domain, generated, params, cases)
+        args = (t, where, label, params)
+        try:
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")   # a NaN the reference makes is judged below
+                with np.errstate(all="ignore"):
+                    ref = REFERENCES[t.name](inputs, params)
+        except Exception as e:
+            res.failures.append(Failure(*args, "reference", "", f"raised {type(e).__name__}: "
+                                        f"{e}", math.inf, seed=seed))
+            continue
+        outs = {}
+        for name, runner in runners.items():
+            v, src = variants[name]
+            if label.startswith("edge") or label.startswith("declared") or label == "base":
+                src = _render_with(v, params)      # constants change: another program
+            req = RunRequest(src, v.entry, size, inputs,
+                             filters={n: i.filter for n, i in t.inputs.items()},
+                             uniforms={uniform_name(p.name): (p.type, params[p.name])
+                                       for p in v.uniforms},
+                             outputs=list(t.outputs),
+                             options=list(v.target.options.get("build_options", [])),
+                             stage="comp" if v.stage == "comp" else "",
+                             defines=list(defines) +
+                             ([EXACT_FILTERING] if t.filters_linearly else []))
+            try:
+                outs[name] = runner.run(req)
+            except CompileError as e:
+                res.failures.append(Failure(*args, name, "", "compile failed: " +
+                                            " ".join(e.head(2)), math.inf, seed=seed))
+        for o in t.outputs.values():
+            r = ref[o.name]
+            nf = int(np.count_nonzero(~np.isfinite(np.asarray(r)[..., :o.channels])))
+            if nf:
+                y, x = np.argwhere(~np.isfinite(np.asarray(r)[..., :o.channels]))[0][:2]
+                res.failures.append(Failure(*args, "reference", o.name, "NaN/Inf in the "
+                                            "reference", math.inf, (int(x), int(y)),
+                                            case=_case_at(cases, x, y),
+                                            texels=_texels(t, inputs, x, y), count=nf,
+                                            seed=seed))
+            tol = t.tolerance.max_abs
+            for name, out in outs.items():
+                res.values += out[o.name][..., :o.channels].size
+                bad = int(np.count_nonzero(~np.isfinite(out[o.name][..., :o.channels])))
+                res.nonfinite[name] = res.nonfinite.get(name, 0) + bad
+                f, worst = _judge(*args, name, o.name, out[o.name], r, tol, o.channels,
+                                  cases, inputs, seed, domain.ranges.get(o.name))
+                res.worst[name] = max(res.worst.get(name, 0.0), worst)
+                if f:
+                    res.failures.append(f)
+            names = sorted(outs)
+            for i, a in enumerate(names):
+                for b in names[i + 1:]:
+                    f, _ = _judge(*args, f"{a}~{b}", o.name, outs[a][o.name], outs[b][o.name],
+                                  t.tolerance.cross, o.channels, cases, inputs, seed,
+                                  pair=True)
+                    if f:
+                        res.failures.append(f)
+    res.seconds = time.perf_counter() - t0
+    return res
+
+
+def _render_with(v, params: dict) -> str:
+    """v's source with its constants at `params` (uniforms keep their names)."""
+    from ..ir import ParamValue
+    from ..render import render_variant
+    pv = {n: ParamValue(n, p.type, params[n], p.uniform) for n, p in v.params.items()}
+    return render_variant(replace(v, params=pv))
