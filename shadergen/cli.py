@@ -617,3 +617,81 @@ def inspect_cmd(pack, as_json):
     from .inspect_pack import format_text, inspect_pack
     info = inspect_pack(pack)
     click.echo(json.dumps(info, indent=2, sort_keys=True) if as_json else format_text(info))
+
+
+@main.command("stress")
+@_include_option
+@click.argument("source", type=click.Path(dir_okay=False), required=False)
+@click.option("--scene", help="Scene to stress (default: the first).")
+@click.option("--technique", "techniques_", multiple=True,
+              help="Without SOURCE: stress this technique around its defaults (repeatable; "
+                   "'all' for every one). With SOURCE: only the uses of these techniques.")
+@click.option("--material", "materials", multiple=True,
+              help="Only these materials of SOURCE (repeatable).")
+@click.option("--target", "--backend", "backends", multiple=True,
+              help="Only these targets (repeatable; default: all the scene emits).")
+@click.option("--cases", "count", default=8, show_default=True, type=click.IntRange(min=0),
+              help="Parameter sets drawn over the declared ranges per technique use (on top "
+                   "of the defaults, the declared cases and each constant's range ends).")
+@click.option("--seed", default=0, show_default=True, type=click.IntRange(min=0),
+              help="Seed of the drawn parameter sets and the procedural inputs.")
+@click.option("--json", "as_json", is_flag=True, help="Print the result as JSON.")
+@click.option("--report", "report_dir", type=click.Path(file_okay=False),
+              help="Write REPORT/stress.json (every failure with its exact inputs).")
+@_guard
+def stress_cmd(source, scene, techniques_, materials, backends, count, seed, as_json,
+               report_dir):
+    """Stress every technique on its declared domain and on degenerate G-buffers.
+
+    Each technique's technique.toml `[stress]` declares what its inputs hold; the stress
+    plants zero, denormal and non-unit normals, lights and eyes at the surface, N.L and N.V
+    at 0, +-tiny and 1, HDR and 8-bit extremes into one image per parameter set, draws
+    parameter sets over the declared ranges, and checks every backend: finite, inside the
+    declared output range, within tolerance of the float64 reference and of each other
+    (docs/validation.md, "Stress"). Exit 1 on any failure, 2 on bad usage, 3 if no backend
+    runs.
+
+    \b
+    Example:
+      shadergen stress examples/showcase.sg
+      shadergen stress --technique hair_ward --cases 64 --seed 7
+    """
+    from .stress import stress_scene, stress_techniques
+    from .stress.text import summary, worst_cases, write_report
+    only = checked_targets(list(backends)) if backends else None
+    if source:
+        rep = stress_scene(source, scene, only, materials, techniques_, count, seed)
+        command = f"shadergen stress {source}" + "".join(
+            f" --material {m}" for m in materials)
+    else:
+        if not techniques_:
+            raise fail("stress needs a SOURCE scene or --technique NAME",
+                       hint="shadergen stress examples/showcase.sg, or --technique all")
+        names = sorted(techniques()) if "all" in techniques_ else list(techniques_)
+        for n in names:
+            if n not in techniques():
+                raise fail(f"--technique {n}: unknown technique", hint="see `shadergen list`")
+        rep = stress_techniques(names, only, count, seed)
+        command = "shadergen stress" + "".join(f" --technique {n}" for n in names)
+    command += f" --cases {count}" + "".join(f" --target {b}" for b in backends)
+    if report_dir:
+        click.echo(f"report: {write_report(rep, report_dir)}", err=True)
+    ran = any(r.worst for r in rep.results)
+    if as_json:
+        click.echo(json.dumps(rep.to_json(), indent=2, sort_keys=True))
+    else:
+        click.echo(summary(rep, command))
+    if not rep.ok:
+        click.echo(worst_cases(rep, command), err=True)
+        click.echo(f"stress FAILED: {len(rep.failures)} failure(s) in {rep.cases} planted "
+                   f"cases x backends, {rep.sets} parameter sets", err=True)
+        sys.exit(ExitCode.CHECK_FAILED)
+    if not ran:
+        click.echo("error: no backend could run; nothing was stressed", err=True)
+        sys.exit(ExitCode.MISSING_BACKEND)
+    if not as_json:
+        nf = rep.nonfinite()
+        click.echo(f"stress passed: {rep.what}: {rep.sets} parameter sets, {rep.cases} planted "
+                   f"cases, {sum(r.values for r in rep.results)} values checked, NaN/Inf "
+                   + ", ".join(f"{k} {v}" for k, v in sorted(nf.items()))
+                   + f" in {rep.seconds:.1f} s")

@@ -39,7 +39,9 @@ def _component_draw(rng, p: Param, n: int, end: int | None):
     if p.type == "int":
         return int(rng.integers(int(lo), int(hi) + 1)) if end is None else int((lo, hi)[end])
     vals = rng.uniform(lo, hi, n) if end is None else np.full(n, (lo, hi)[end])
-    out = [float(v) for v in vals]
+    # the float32 values a uniform carries: the reference must see what the GPU sees (a
+    # position planted at a drawn light is then exactly at it on every side)
+    out = [float(np.float32(v)) for v in vals]
     return out[0] if n == 1 else out
 
 
@@ -121,6 +123,8 @@ def plants(t: Technique, domain: Domain, size: tuple[int, int]) -> list[Plant]:
         b = next(blocks, None)
         if b is None:
             raise ValueError(f"{t.name}: {len(todo)} stress cases do not fit {size[0]}x{size[1]}")
+        if name in domain.mask and value is not None and not np.isscalar(value):
+            value = tuple(value[:3]) + (domain.mask[name],)
         out.append(Plant(label, name, b, value, aim))
     return out
 
@@ -148,11 +152,12 @@ def plant_inputs(t: Technique, domain: Domain, inputs: dict, params: dict,
         for dy in (0, 1):
             for dx in (0, 1):
                 y, x = min(y0 + dy, arr.shape[0] - 1), min(x0 + dx, arr.shape[1] - 1)
-                arr[y, x] = _texel(c, arr[y, x], params, out, pos_input, x, y)
+                arr[y, x] = _texel(c, arr[y, x], params, out, pos_input, x, y,
+                                   domain.mask.get(c.input))
     return {k: quantize(v, t.inputs[k].format) for k, v in out.items()}
 
 
-def _texel(c: Plant, base, params, arrays, pos_input, x, y):
+def _texel(c: Plant, base, params, arrays, pos_input, x, y, mask=None):
     if c.aim is None:
         return texel(c.value, base)
     kind = c.aim[0]
@@ -166,4 +171,4 @@ def _texel(c: Plant, base, params, arrays, pos_input, x, y):
     perp = _unit(np.cross(d, [0.0, 0.0, 1.0] if abs(d[2]) < 0.9 else [1.0, 0.0, 0.0]))
     n = {"toward": d, "half": d, "away": -d, "grazing": perp,
          "grazing+": _unit(perp + TINY * d), "grazing-": _unit(perp - TINY * d)}[kind]
-    return texel(tuple(n), base)
+    return texel(tuple(n) + ((mask,) if mask is not None else ()), base)

@@ -6,6 +6,7 @@ the texels each role plants into the validation inputs.
     lights = ["light_pos"]        # vec3 parameters that are points the shading aims at:
     eyes = ["camera_pos"]         #   N.L / N.V at 0, +-tiny and 1, a position at each point
     values = { depth = [0.0, 1.0] }   # extra texels of an input (a scalar sets rgb)
+    mask = { normal = 1.0 }   # the w its role's texels carry (w is a coverage mask: set)
     range = { specular = [0.0, 1e9] }  # an output's declared range (checked, not just finite)
     cases = [{ eye = [0, 0, 0], look_at = [0, 0, 0] }]   # parameter sets always run
 
@@ -29,13 +30,17 @@ ROLES: dict[str, list[tuple]] = {
     # a sky pixel (zero), float32 and float16 denormals, non-unit lengths, an axis, a NaN-free
     # but unnormalised diagonal
     "normal": [(0, 0, 0, None), (1e-40, 0, 0, None), (0, -1e-40, 1e-40, None),
+               (1e-40, 1e-40, 1e-40, None), (2e-38, -2e-38, 2e-38, None),   # |v|^2 underflows
                (3e-5, 0, 0, None), (0, 0, 1e-3, None), (0, 0, 1000, None),
                (0.3, -0.2, 0.1, None), (0, 0, -1, None)],
     # world positions: the origin, far away (the declared +-1 km), tiny offsets
     "position": [(0, 0, 0, None), (1000, 1000, -1000, None), (1e-30, 0, 0, None)],
-    # colours and radiance: black, denormal, 1, beyond [0, 1], the half-float maximum
+    # colours and radiance: black, denormal, 1, beyond [0, 1] up to the declared light range
     "color": [(0, 0, 0, None), (1e-40, 1e-40, 1e-40, None), (1, 1, 1, None),
-              (8, 0, 64, None), (HALF_MAX, HALF_MAX, HALF_MAX, None)],
+              (8, 0, 64, None)],
+    # HDR buffers: the colours, then the half-float maximum (beyond every RGBM range)
+    "hdr": [(0, 0, 0, None), (1e-40, 1e-40, 1e-40, None), (1, 1, 1, None),
+            (8, 0, 64, None), (HALF_MAX, HALF_MAX, HALF_MAX, None)],
     # [0, 1] maps (8-bit): both ends and the middle code
     "unit": [(0, 0, 0, 0), (1, 1, 1, 1), (128 / 255, 128 / 255, 128 / 255, 128 / 255)],
 }
@@ -49,6 +54,7 @@ class Domain:
     values: dict[str, list] = field(default_factory=dict)
     ranges: dict[str, tuple[float, float]] = field(default_factory=dict)
     cases: list[dict] = field(default_factory=list)
+    mask: dict[str, float] = field(default_factory=dict)
 
     @property
     def aims(self) -> list[str]:
@@ -63,7 +69,7 @@ def domain_of(t: Technique) -> Domain:
     d = Domain(dict(data.get("roles", {})), list(data.get("lights", [])),
                list(data.get("eyes", [])), dict(data.get("values", {})),
                {k: tuple(v) for k, v in data.get("range", {}).items()},
-               list(data.get("cases", [])))
+               list(data.get("cases", [])), dict(data.get("mask", {})))
     for name, role in d.roles.items():
         if name not in t.inputs or role not in ROLES:
             raise ValueError(f"{path}: [stress] roles: {name} = {role!r} (inputs: "
@@ -71,9 +77,9 @@ def domain_of(t: Technique) -> Domain:
     for p in d.aims:
         if t.params.get(p) is None or t.params[p].type != "vec3":
             raise ValueError(f"{path}: [stress] {p!r} is not a vec3 parameter")
-    for name in d.values:
+    for name in list(d.values) + list(d.mask):
         if name not in t.inputs:
-            raise ValueError(f"{path}: [stress] values: no input {name!r}")
+            raise ValueError(f"{path}: [stress] values / mask: no input {name!r}")
     for name in d.ranges:
         if name not in t.outputs:
             raise ValueError(f"{path}: [stress] range: no output {name!r}")

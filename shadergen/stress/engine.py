@@ -135,9 +135,10 @@ def _judge(t, where, label, params, check, output, got, want, tol, channels, cas
 
 def stress_technique(t: Technique, variants: dict, base: dict, count: int = 8, seed: int = 0,
                      size: tuple[int, int] | None = None, where: str = "",
-                     defines: tuple[str, ...] = ()) -> TechniqueResult:
+                     defines: tuple[str, ...] = (), edit=None) -> TechniqueResult:
     """Stress `t` on `variants` (target name -> (Variant, source), every uniform-able
-    parameter a uniform), around the parameter values `base`."""
+    parameter a uniform), around the parameter values `base`. `edit(source) -> source`, when
+    given, changes every generated source before it runs (a test's planted bug)."""
     t0 = time.perf_counter()
     size = tuple(size or (max(DEFAULT_SIZE[0], t.min_size[0]), max(DEFAULT_SIZE[1], t.min_size[1])))
     where = where or t.name
@@ -170,6 +171,8 @@ def stress_technique(t: Technique, variants: dict, base: dict, count: int = 8, s
             v, src = variants[name]
             if label.startswith("edge") or label.startswith("declared") or label == "base":
                 src = _render_with(v, params)      # constants change: another program
+            if edit:
+                src = edit(src)
             req = RunRequest(src, v.entry, size, inputs,
                              filters={n: i.filter for n, i in t.inputs.items()},
                              uniforms={uniform_name(p.name): (p.type, params[p.name])
