@@ -149,3 +149,17 @@ def test_cli_stress_failure_prints_the_case_and_exits_1(monkeypatch):
     assert "FAILED: hair_ward" in res.output and "normal = (" in res.output
     assert "reproduce: shadergen stress --technique hair_ward --cases 0 --target glsl " \
            "--seed 3" in res.output
+
+
+@pytest.mark.parametrize("technique,old,new", [
+    ("hair_ward", "12.566370614359172", "12.62"),            # 4 pi off by 0.4 %
+    ("skin_cook_torrance", "3.141592653589793", "3.15")])   # pi off by 0.3 %
+def test_backward_error_judging_still_catches_a_wrong_constant(technique, old, new):
+    """Where a technique is judged by backward error ([stress] backward), a formula error of
+    a few tenths of a percent is still far outside the interval."""
+    from shadergen.stress.domain import domain_of
+    assert domain_of(techniques()[technique]).backward
+    edit = _Replace(re.escape(old), new)
+    r = _stress(technique, {}, edit)
+    assert edit.hits and not r.ok
+    assert any(f.why == "error" and "~" not in f.check for f in r.failures)

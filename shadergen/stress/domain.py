@@ -7,6 +7,8 @@ the texels each role plants into the validation inputs.
     eyes = ["camera_pos"]         #   N.L / N.V at 0, +-tiny and 1, a position at each point
     values = { depth = [0.0, 1.0] }   # extra texels of an input (a scalar sets rgb)
     mask = { normal = 1.0 }   # the w its role's texels carry (w is a coverage mask: set)
+    backward = 4              # judge against the reference over inputs moved by +-4 ULP:
+    backward_reason = "..."   #   where the formula is discontinuous or ill-conditioned
     range = { specular = [0.0, 1e9] }  # an output's declared range (checked, not just finite)
     cases = [{ eye = [0, 0, 0], look_at = [0, 0, 0] }]   # parameter sets always run
 
@@ -55,6 +57,8 @@ class Domain:
     ranges: dict[str, tuple[float, float]] = field(default_factory=dict)
     cases: list[dict] = field(default_factory=list)
     mask: dict[str, float] = field(default_factory=dict)
+    backward: int = 0           # ULP of the input perturbation (0: the reference as it is)
+    backward_reason: str = ""
 
     @property
     def aims(self) -> list[str]:
@@ -69,7 +73,10 @@ def domain_of(t: Technique) -> Domain:
     d = Domain(dict(data.get("roles", {})), list(data.get("lights", [])),
                list(data.get("eyes", [])), dict(data.get("values", {})),
                {k: tuple(v) for k, v in data.get("range", {}).items()},
-               list(data.get("cases", [])), dict(data.get("mask", {})))
+               list(data.get("cases", [])), dict(data.get("mask", {})),
+               int(data.get("backward", 0)), str(data.get("backward_reason", "")))
+    if d.backward and not d.backward_reason.strip():
+        raise ValueError(f"{path}: [stress] backward needs a backward_reason")
     for name, role in d.roles.items():
         if name not in t.inputs or role not in ROLES:
             raise ValueError(f"{path}: [stress] roles: {name} = {role!r} (inputs: "

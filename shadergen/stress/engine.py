@@ -8,6 +8,13 @@ the technique's tolerance from the reference (or from another backend). The tole
 declared for outputs of magnitude <= 1 (each technique.toml's reason); float error is
 relative, so the stress scales it by max(1, |reference|): drawn light colours of 64 make
 outputs of 64, whose float32 step alone is 8e-6.
+
+Where a technique declares its formula discontinuous or ill-conditioned on part of its domain
+(`[stress] backward`, with the reason: Cook-Torrance's N.V > 0 step, Ward's 1/sqrt(N.L N.V)
+at grazing), a value is judged by backward error: against the interval of the reference over
+the inputs moved by +-backward ULP (float32), widened by the tolerance. A float32 evaluation
+is only ever as good as the exact one at inputs a few ULP away; everywhere else the interval
+is the reference itself.
 """
 from __future__ import annotations
 
@@ -28,6 +35,7 @@ from .cases import Plant, param_sets, plant_inputs, plants
 from .domain import domain_of
 
 DEFAULT_SIZE = (32, 32)
+BACKWARD_SAMPLES = 8          # reference evaluations spanning a backward-error interval
 
 
 @dataclass
@@ -103,8 +111,9 @@ def _texels(t: Technique, inputs: dict, x: int, y: int) -> dict:
 
 
 def _judge(t, where, label, params, check, output, got, want, tol, channels, cases, inputs,
-           seed, lo_hi=None, pair=False):
-    """The worst failing value of `got` against `want` as one Failure (None if none)."""
+           seed, lo_hi=None, pair=False, interval=None):
+    """The worst failing value of `got` against `want` (or, given, against the `interval`
+    (lo, hi) of the reference under backward perturbation) as one Failure (None if none)."""
     c = np.asarray(got, np.float64)[..., :channels]
     r = np.asarray(want, np.float64)[..., :channels]
     rf, cf = np.isfinite(r), np.isfinite(c)
@@ -112,7 +121,15 @@ def _judge(t, where, label, params, check, output, got, want, tol, channels, cas
         scale = np.maximum(1.0, np.abs(r))
         if pair:
             scale = np.maximum(scale, np.abs(c))
-        err = np.where(rf & cf, np.abs(c - r) / np.where(rf & cf, scale, 1.0), 0.0)
+        dist = np.abs(c - r)
+        if interval is not None:
+            lo, hi = (np.asarray(a, np.float64)[..., :channels] for a in interval)
+            # against the reference: the distance to the interval; two backends: their
+            # difference less its width (both may sit anywhere inside it)
+            dist = np.maximum(0.0, np.abs(c - r) - (hi - lo)) if pair else \
+                np.maximum(0.0, np.maximum(lo - c, c - hi))
+            dist = np.where(np.isfinite(dist), dist, np.abs(c - r))
+        err = np.where(rf & cf, dist / np.where(rf & cf, scale, 1.0), 0.0)
     bad_nf = (rf & ~cf) | ((~rf & cf) if pair else False)
     bad = bad_nf | (err > tol)
     if lo_hi is not None and not pair:
@@ -166,6 +183,8 @@ def stress_technique(t: Technique, variants: dict, base: dict, count: int = 8, s
             res.failures.append(Failure(*args, "reference", "", f"raised {type(e).__name__}: "
                                         f"{e}", math.inf, seed=seed))
             continue
+        lo_hi_ref = _backward_interval(t, inputs, params, domain.backward, ref) \
+            if domain.backward else None
         outs = {}
         for name, runner in runners.items():
             v, src = variants[name]
@@ -203,7 +222,8 @@ def stress_technique(t: Technique, variants: dict, base: dict, count: int = 8, s
                 bad = int(np.count_nonzero(~np.isfinite(out[o.name][..., :o.channels])))
                 res.nonfinite[name] = res.nonfinite.get(name, 0) + bad
                 f, worst = _judge(*args, name, o.name, out[o.name], r, tol, o.channels,
-                                  cases, inputs, seed, domain.ranges.get(o.name))
+                                  cases, inputs, seed, domain.ranges.get(o.name),
+                                  interval=lo_hi_ref[o.name] if lo_hi_ref else None)
                 res.worst[name] = max(res.worst.get(name, 0.0), worst)
                 if f:
                     res.failures.append(f)
@@ -212,11 +232,44 @@ def stress_technique(t: Technique, variants: dict, base: dict, count: int = 8, s
                 for b in names[i + 1:]:
                     f, _ = _judge(*args, f"{a}~{b}", o.name, outs[a][o.name], outs[b][o.name],
                                   t.tolerance.cross, o.channels, cases, inputs, seed,
-                                  pair=True)
+                                  pair=True,
+                                  interval=lo_hi_ref[o.name] if lo_hi_ref else None)
                     if f:
                         res.failures.append(f)
     res.seconds = time.perf_counter() - t0
     return res
+
+
+def _backward_interval(t: Technique, inputs: dict, params: dict, ulp: int, base: dict) -> dict:
+    """output -> (lo, hi): the reference's range over the inputs and float parameters scaled
+    by 1 +- ulp 2^-24 (all up, all down, and two sign patterns drawn per component, fixed by
+    a seed)."""
+    rng = np.random.default_rng(ulp)
+    eps = ulp * 2.0 ** -24
+    refs = []
+    for k in range(BACKWARD_SAMPLES):
+        moved = {}
+        for n, a in inputs.items():
+            a = np.asarray(a, np.float64)
+            sign = (1.0, -1.0)[k] if k < 2 else rng.choice((-1.0, 1.0), a.shape)
+            moved[n] = a * (1.0 + sign * eps)
+        # the parameters too: fl(cam - P) is the exact difference of operands moved by ULPs
+        moved_params = dict(params)
+        for n, p in t.params.items():
+            if p.type in ("float", "vec2", "vec3", "vec4", "color"):
+                v = np.asarray(params[n], np.float64)
+                sign = (1.0, -1.0)[k] if k < 2 else rng.choice((-1.0, 1.0), v.shape)
+                moved_params[n] = (v * (1.0 + sign * eps)).tolist()
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            with np.errstate(all="ignore"):
+                refs.append(REFERENCES[t.name](moved, moved_params))
+    out = {}
+    for o in t.outputs:
+        stack = np.stack([np.asarray(r[o], np.float64) for r in refs] +
+                         [np.asarray(base[o], np.float64)])
+        out[o] = (np.nanmin(stack, 0), np.nanmax(stack, 0))
+    return out
 
 
 def _render_with(v, params: dict) -> str:

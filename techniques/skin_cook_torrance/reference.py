@@ -16,9 +16,9 @@ def cook_torrance(n, l, v, rho_s, m, f0=0.028) -> np.ndarray:
     n_l, n_v = dot(n, l), dot(n, v)
     h = normalize(l + v)
     n_h, v_h = dot(n, h), dot(v, h)
-    g = np.minimum(1.0, np.minimum(2 * n_h * n_v / v_h, 2 * n_h * n_l / v_h))
     ok = (n_l > 0) & (n_v > 0)
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(divide="ignore", invalid="ignore"):   # V.H = 0 only where not ok
+        g = np.minimum(1.0, np.minimum(2 * n_h * n_v / v_h, 2 * n_h * n_l / v_h))
         r = schlick(v_h, f0) * beckmann(n_h, m) * g / (np.pi * n_l * n_v)
     return np.where(ok, rho_s * r * n_l, 0.0)
 
