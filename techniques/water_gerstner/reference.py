@@ -28,9 +28,12 @@ def gerstner(xy: np.ndarray, depth: np.ndarray, params: dict):
     Finch's eq. 12, or with params["exact_normal"] the cross product of the analytic
     partial derivatives dP/dx, dP/dy of the summed waves (eq. 10-11)."""
     n = int(params["waves"])
-    amp, length = np.asarray(params["amplitude"], float), np.asarray(params["wavelength"], float)
-    speed, angle = np.asarray(params["speed"], float), np.asarray(params["direction"], float)
-    q, t = float(params["steepness"]), float(params["time"])
+
+    def f32(name):    # the float32 value the shader receives: at t = 600 s a decimal speed's
+        return np.asarray(params[name], np.float32).astype(np.float64)  # rounding moves theta 2e-4 rad
+    amp, length = f32("amplitude"), f32("wavelength")
+    speed, angle = f32("speed"), f32("direction")
+    q, t = float(f32("steepness")), float(f32("time"))
     f = np.clip(depth / params["fade_depth"], 0.0, 1.0)
     shape = xy.shape[:-1] + (3,)
     p, nrm = np.zeros(shape), np.zeros(shape)

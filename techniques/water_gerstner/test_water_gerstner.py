@@ -97,3 +97,16 @@ def test_waves_fade_out_on_the_shore(backend):
     assert np.all(n[land][:, :3] == [0.0, 0.0, 1.0])
     assert np.all(p[land][:, 3] == 0.0) and np.all(p[~land][:, 3] == 1.0)
     assert np.abs(p[~land][:, 2]).max() > 0.2            # open water moves
+
+
+@pytest.mark.parametrize("backend", sorted(targets()))
+def test_time_at_the_end_of_its_range_validates(backend):
+    """Regression (#16): t = 600 s, the range's end, within the tolerance (the temporal phase
+    reduced modulo 2 pi in double-float; float32's own phi t erred 1.1e-4 in position)."""
+    require_runner(targets()[backend].runner)
+    top = techniques()["water_gerstner"].params["time"].range[1]
+    r = api.validate_technique("water_gerstner", {"time": top}, backends=[backend],
+                               size=(300, 200))
+    (b,) = r.backends
+    assert b.status == "ok", {k: m.max_abs for k, m in b.metrics.items()}
+    assert max(m.max_abs for m in b.metrics.values()) < 1e-5
