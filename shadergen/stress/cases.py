@@ -77,11 +77,25 @@ def constant_edges(t: Technique, base: dict) -> list[tuple[str, dict]]:
     return out
 
 
+def as_float32(t: Technique, params: dict) -> dict:
+    """`params` with every float component rounded to float32: what a shader receives, so
+    the reference computes with the same values (at t = 600 s a decimal speed's rounding
+    alone moves a wave's phase by 2e-4 rad)."""
+    out = dict(params)
+    for n, p in t.params.items():
+        if p.type in ("float", "vec2", "vec3", "vec4", "color") and n in out:
+            v = out[n]
+            out[n] = [float(np.float32(c)) for c in v] if isinstance(v, (list, tuple)) \
+                else float(np.float32(v))
+    return out
+
+
 def param_sets(t: Technique, base: dict, domain: Domain, count: int, seed: int):
     """[(label, params)]: the base, the declared cases, the constants' edges, then `count`
-    drawn sets (on the base's constants)."""
+    drawn sets (on the base's constants); float components as float32 (as_float32)."""
+    base = as_float32(t, base)
     sets = [("base", dict(base))]
-    sets += [(f"declared {i}", {**base, **c}) for i, c in enumerate(domain.cases)]
+    sets += [(f"declared {i}", as_float32(t, {**base, **c})) for i, c in enumerate(domain.cases)]
     sets += [(f"edge {lab}", p) for lab, p in constant_edges(t, base)]
     for i in range(1, count + 1):
         rng = np.random.default_rng([seed, zlib.crc32(t.name.encode()), i])
