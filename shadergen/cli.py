@@ -638,9 +638,12 @@ def inspect_cmd(pack, as_json):
 @click.option("--json", "as_json", is_flag=True, help="Print the result as JSON.")
 @click.option("--report", "report_dir", type=click.Path(file_okay=False),
               help="Write REPORT/stress.json (every failure with its exact inputs).")
+@click.option("--precision", type=click.Choice(["high", "medium", "fast"]),
+              help="Precision mode, as the scene's `precision` setting (default: the scene's; "
+                   "high without SOURCE): docs/precision.md, \"Precision modes\".")
 @_guard
 def stress_cmd(source, scene, techniques_, materials, backends, count, seed, as_json,
-               report_dir):
+               report_dir, precision):
     """Stress every technique on its declared domain and on degenerate G-buffers.
 
     Each technique's technique.toml `[stress]` declares what its inputs hold; the stress
@@ -660,7 +663,8 @@ def stress_cmd(source, scene, techniques_, materials, backends, count, seed, as_
     from .stress.text import summary, worst_cases, write_report
     only = checked_targets(list(backends)) if backends else None
     if source:
-        rep = stress_scene(source, scene, only, materials, techniques_, count, seed)
+        rep = stress_scene(source, scene, only, materials, techniques_, count, seed,
+                           precision=precision)
         command = f"shadergen stress {source}" + "".join(
             f" --material {m}" for m in materials)
     else:
@@ -671,9 +675,11 @@ def stress_cmd(source, scene, techniques_, materials, backends, count, seed, as_
         for n in names:
             if n not in techniques():
                 raise fail(f"--technique {n}: unknown technique", hint="see `shadergen list`")
-        rep = stress_techniques(names, only, count, seed)
+        rep = stress_techniques(names, only, count, seed, precision=precision or "high")
         command = "shadergen stress" + "".join(f" --technique {n}" for n in names)
     command += f" --cases {count}" + "".join(f" --target {b}" for b in backends)
+    if precision:
+        command += f" --precision {precision}"
     if report_dir:
         click.echo(f"report: {write_report(rep, report_dir)}", err=True)
     ran = any(r.worst for r in rep.results)
@@ -691,7 +697,13 @@ def stress_cmd(source, scene, techniques_, materials, backends, count, seed, as_
         sys.exit(ExitCode.MISSING_BACKEND)
     if not as_json:
         nf = rep.nonfinite()
-        click.echo(f"stress passed: {rep.what}: {rep.sets} parameter sets, {rep.cases} planted "
+        if rep.precision == "fast":
+            n = sum(len(r.fast_findings) for r in rep.results)
+            click.echo(f"precision fast: {n} value group(s) beyond the high-precision "
+                       f"tolerance or not finite (reported, not gated: no specification "
+                       f"bounds relaxed math)")
+        click.echo(f"stress passed: {rep.what} (precision {rep.precision}): {rep.sets} "
+                   f"parameter sets, {rep.cases} planted "
                    f"cases, {sum(r.values for r in rep.results)} values checked, NaN/Inf "
                    + ", ".join(f"{k} {v}" for k, v in sorted(nf.items()))
                    + f" in {rep.seconds:.1f} s")

@@ -31,8 +31,9 @@ SCENE_SETTINGS = {
     # name: (type, range, default, doc) -- docs/dsl.md "Scene settings" lists the same
     "resolution": ("resolution", (1, MAX_RESOLUTION), ir.DEFAULT_RESOLUTION,
                    "image size hint (width, height) in pixels"),
-    "precision": ("enum(high, medium)", None, "high",
-                  "high: float32 everywhere; medium: targets may use reduced precision"),
+    "precision": ("enum(high, medium, fast)", None, "high",
+                  "high: float32, degenerate input guarded; medium: float16 storage of inputs "
+                  "and outputs; fast: relaxed math, guards off (docs/precision.md)"),
     "error_budget": ("float", (1e-9, 1.0), None,
                      "largest absolute error the scene accepts per output channel"),
 }

@@ -16,6 +16,7 @@ class StressReport:
     seed: int
     results: list[TechniqueResult] = field(default_factory=list)
     seconds: float = 0.0
+    precision: str = "high"
 
     @property
     def ok(self) -> bool:
@@ -42,6 +43,8 @@ class StressReport:
 
     def to_json(self) -> dict:
         return {"what": self.what, "seed": self.seed, "ok": self.ok, "sets": self.sets,
+                "precision": self.precision,
+                "fast_findings": sum(len(r.fast_findings) for r in self.results),
                 "cases": self.cases, "values": sum(r.values for r in self.results),
                 "nonfinite": self.nonfinite(), "failures": len(self.failures),
                 "seconds": round(self.seconds, 2),
@@ -66,18 +69,20 @@ def _defaults(technique: str) -> dict:
 
 
 def stress_techniques(names: list[str], targets: list[str] | None = None, count: int = 8,
-                      seed: int = 0, defines=(), progress=None) -> StressReport:
-    """Stress each technique of `names` around its defaults on `targets` (default: all)."""
+                      seed: int = 0, defines=(), progress=None,
+                      precision: str = "high") -> StressReport:
+    """Stress each technique of `names` around its defaults on `targets` (default: all), in
+    `precision` mode (engine.MODES)."""
     import time
 
     from ..catalog import techniques
     from ..target import targets as all_targets
     t0 = time.perf_counter()
-    rep = StressReport(", ".join(names), seed)
+    rep = StressReport(", ".join(names), seed, precision=precision)
     for n in names:
         base = _defaults(n)
         r = stress_technique(techniques()[n], _variants(n, targets or sorted(all_targets()), base),
-                             base, count, seed, defines=tuple(defines))
+                             base, count, seed, defines=tuple(defines), mode=precision)
         rep.results.append(r)
         if progress:
             progress(r)
@@ -87,9 +92,10 @@ def stress_techniques(names: list[str], targets: list[str] | None = None, count:
 
 def stress_scene(path: str, scene: str | None = None, targets: list[str] | None = None,
                  materials=(), techniques_=(), count: int = 8, seed: int = 0, defines=(),
-                 progress=None) -> StressReport:
+                 progress=None, precision: str | None = None) -> StressReport:
     """Stress every (material, slot) of a .sg file's scene around the material's values, on
-    the scene's targets (less those `targets` leaves out)."""
+    the scene's targets (less those `targets` leaves out), in `precision` mode (default: the
+    scene's `precision` setting)."""
     import time
 
     from ..dsl import check_file
@@ -100,14 +106,16 @@ def stress_scene(path: str, scene: str | None = None, targets: list[str] | None 
     sc = prog.scene(scene)
     plan = make_plan(sc, checked_targets(targets))
     plan.variants = select(plan.variants, materials, techniques_)
-    rep = StressReport(f"scene {sc.name}", seed)
+    precision = precision or sc.settings.get("precision", "high")
+    rep = StressReport(f"scene {sc.name}", seed, precision=precision)
     seen: dict = {}
     for v in plan.variants:
         seen.setdefault((v.material, v.slot), (v, []))[1].append(v.target.name)
     for (material, slot), (v, names) in seen.items():
         base = {n: p.value for n, p in v.params.items()}
         r = stress_technique(v.technique, _variants(v.technique.name, names, base), base,
-                             count, seed, where=f"{material}.{slot}", defines=tuple(defines))
+                             count, seed, where=f"{material}.{slot}", defines=tuple(defines),
+                             mode=precision)
         rep.results.append(r)
         if progress:
             progress(r)

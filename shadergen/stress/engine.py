@@ -26,7 +26,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from ..catalog import Technique
-from ..inputs import make_inputs
+from ..inputs import make_inputs, quantize
 from ..plan import uniform_name
 from ..reference import REFERENCES
 from ..runners import BackendUnavailable, CompileError, get_runner
@@ -35,6 +35,8 @@ from .cases import Plant, param_sets, plant_inputs, plants
 from .domain import domain_of
 
 DEFAULT_SIZE = (32, 32)
+MODES = ("high", "medium", "fast")   # the scene's `precision` (docs/precision.md)
+HALF_EPS = 2.0 ** -11                # binary16's relative rounding bound (IEEE 754, p = 11)
 BACKWARD_SAMPLES = 8          # reference evaluations spanning a backward-error interval
 
 
@@ -81,6 +83,8 @@ class TechniqueResult:
     failures: list[Failure] = field(default_factory=list)
     skipped: dict = field(default_factory=dict)      # backend -> why
     seconds: float = 0.0
+    fast_findings: list[Failure] = field(default_factory=list)   # precision fast: reported
+    mode: str = "high"
 
     @property
     def ok(self) -> bool:
@@ -90,8 +94,9 @@ class TechniqueResult:
         return {"technique": self.technique, "where": self.where, "ok": self.ok,
                 "sets": self.sets, "cases": self.cases, "values": self.values,
                 "nonfinite": self.nonfinite, "worst_over_tolerance": self.worst,
-                "skipped": self.skipped,
-                "failures": [f.to_json() for f in self.failures]}
+                "skipped": self.skipped, "precision": self.mode,
+                "failures": [f.to_json() for f in self.failures],
+                "fast_findings": [f.to_json() for f in self.fast_findings]}
 
 
 def _case_at(cases: list[Plant], x: int, y: int) -> str:
@@ -152,14 +157,27 @@ def _judge(t, where, label, params, check, output, got, want, tol, channels, cas
 
 def stress_technique(t: Technique, variants: dict, base: dict, count: int = 8, seed: int = 0,
                      size: tuple[int, int] | None = None, where: str = "",
-                     defines: tuple[str, ...] = (), edit=None) -> TechniqueResult:
+                     defines: tuple[str, ...] = (), edit=None,
+                     mode: str = "high") -> TechniqueResult:
     """Stress `t` on `variants` (target name -> (Variant, source), every uniform-able
     parameter a uniform), around the parameter values `base`. `edit(source) -> source`, when
-    given, changes every generated source before it runs (a test's planted bug)."""
+    given, changes every generated source before it runs (a test's planted bug).
+
+    `mode` is the scene's precision: "high" gates everything; "medium" stores every input
+    and output as float16 (what the shaders read and what is judged), arithmetic float32
+    (no device here has float16 arithmetic: llvmpipe runs mediump as highp, this PoCL lacks
+    cl_khr_fp16), judged with the tolerance plus binary16's 2^-11 of the stored output;
+    "fast" turns the guards off (SG_FAST) and adds the target's fast_build_options: no
+    specification bounds relaxed math, so its figures are measured and reported, and only
+    a compile failure fails."""
+    if mode not in MODES:
+        raise ValueError(f"precision {mode!r}: one of {', '.join(MODES)}")
+    if mode == "fast":
+        defines = tuple(defines) + ("SG_FAST",)
     t0 = time.perf_counter()
     size = tuple(size or (max(DEFAULT_SIZE[0], t.min_size[0]), max(DEFAULT_SIZE[1], t.min_size[1])))
     where = where or t.name
-    res = TechniqueResult(t.name, where)
+    res = TechniqueResult(t.name, where, mode=mode)
     domain = domain_of(t)
     cases = plants(t, domain, size)
     generated = make_inputs(t.inputs, size, seed)
@@ -173,6 +191,9 @@ def stress_technique(t: Technique, variants: dict, base: dict, count: int = 8, s
         res.sets += 1
         res.cases += len(cases)
         inputs = plant_inputs(t, domain, generated, params, cases)
+        if mode == "medium":
+            inputs = {k: quantize(v, "float16") if t.inputs[k].format == "float32" else v
+                      for k, v in inputs.items()}
         args = (t, where, label, params)
         try:
             with warnings.catch_warnings():
@@ -197,12 +218,16 @@ def stress_technique(t: Technique, variants: dict, base: dict, count: int = 8, s
                              uniforms={uniform_name(p.name): (p.type, params[p.name])
                                        for p in v.uniforms},
                              outputs=list(t.outputs),
-                             options=list(v.target.options.get("build_options", [])),
+                             options=list(v.target.options.get("build_options", [])) +
+                             (list(v.target.options.get("fast_build_options", []))
+                              if mode == "fast" else []),
                              stage="comp" if v.stage == "comp" else "",
                              defines=list(defines) +
                              ([EXACT_FILTERING] if t.filters_linearly else []))
             try:
                 outs[name] = runner.run(req)
+                if mode == "medium":      # the outputs are stored as float16 too
+                    outs[name] = {k: quantize(a, "float16") for k, a in outs[name].items()}
             except CompileError as e:
                 res.failures.append(Failure(*args, name, "", "compile failed: " +
                                             " ".join(e.head(2)), math.inf, seed=seed))
@@ -216,7 +241,7 @@ def stress_technique(t: Technique, variants: dict, base: dict, count: int = 8, s
                                             case=_case_at(cases, x, y),
                                             texels=_texels(t, inputs, x, y), count=nf,
                                             seed=seed))
-            tol = t.tolerance.max_abs
+            tol = t.tolerance.max_abs + (HALF_EPS if mode == "medium" else 0.0)
             for name, out in outs.items():
                 res.values += out[o.name][..., :o.channels].size
                 bad = int(np.count_nonzero(~np.isfinite(out[o.name][..., :o.channels])))
@@ -225,16 +250,20 @@ def stress_technique(t: Technique, variants: dict, base: dict, count: int = 8, s
                                   cases, inputs, seed, domain.ranges.get(o.name),
                                   interval=lo_hi_ref[o.name] if lo_hi_ref else None)
                 res.worst[name] = max(res.worst.get(name, 0.0), worst)
-                if f:
+                if f and mode != "fast":
                     res.failures.append(f)
+                elif f:
+                    res.fast_findings.append(f)
             names = sorted(outs)
             for i, a in enumerate(names):
                 for b in names[i + 1:]:
                     f, _ = _judge(*args, f"{a}~{b}", o.name, outs[a][o.name], outs[b][o.name],
-                                  t.tolerance.cross, o.channels, cases, inputs, seed,
+                                  t.tolerance.cross + (2 * HALF_EPS if mode == "medium"
+                                                       else 0.0),
+                                  o.channels, cases, inputs, seed,
                                   pair=True,
                                   interval=lo_hi_ref[o.name] if lo_hi_ref else None)
-                    if f:
+                    if f and mode != "fast":
                         res.failures.append(f)
     res.seconds = time.perf_counter() - t0
     return res
