@@ -163,3 +163,27 @@ def test_backward_error_judging_still_catches_a_wrong_constant(technique, old, n
     r = _stress(technique, {}, edit)
     assert edit.hits and not r.ok
     assert any(f.why == "error" and "~" not in f.check for f in r.failures)
+
+
+@pytest.mark.parametrize("target", ["glsl", "glsl_es", "opencl"])
+def test_exact_filter_of_a_far_off_uv_is_the_edge_texel(target):
+    """Regression (#16, found by the stress in water_surface: eye 5 km away, focal 51): a uv
+    so far off that uv * size overflows int must still clamp to the nearer edge (the index
+    conversion gave INT_MIN: the opposite edge)."""
+    import numpy as np
+    from shadergen.render import render_source
+    from shadergen.runners.base import EXACT_FILTERING, RunRequest
+    t = targets()[target]
+    runner = require_runner(t.runner)
+    tex = np.zeros((4, 8, 4), np.float32)
+    tex[..., 0] = np.arange(8, dtype=np.float32)         # x index in r
+    tex[..., 1] = np.arange(4, dtype=np.float32)[:, None]  # y index in g
+    body = ("vec4 a = sample_linear(tex, vec2(3.0e9, -3.0e9));\n"
+            "vec4 b = sample_linear(tex, vec2(-3.0e9, 3.0e9));\n"
+            "sg_out_r = vec4(a.x, a.y, b.x, b.y);")
+    src = render_source(t, body, "sg_test", textures=["tex"], outputs=["r"])
+    req = RunRequest(src, "sg_test", (2, 2), {"tex": tex}, {"tex": "linear"}, outputs=["r"],
+                     options=list(t.options.get("build_options", [])), stage=t.stage,
+                     defines=[EXACT_FILTERING])
+    out = runner.run(req)["r"]
+    np.testing.assert_array_equal(out[0, 0], [7.0, 0.0, 0.0, 3.0])
