@@ -242,6 +242,20 @@ def _geom(unit_a=False, unit_b=False, eta=False, n=800):
     return make
 
 
+def _with_degenerate(make):
+    """`make`'s vec3 inputs plus the degenerate ones a G-buffer holds: zero, float32
+    denormals, vectors whose square underflows, just either side of |x| = 1e-6."""
+    def more():
+        a, b, c = make()
+        extra = np.array([[0, 0, 0], [1e-40, 0, 0], [1e-40, -1e-40, 1e-40],
+                          [2e-38, -2e-38, 2e-38], [3e-7, 0, 0], [2e-6, 0, 0],
+                          [0, 1e-6 * 0.99, 0], [0, 0, 1e-6 * 1.01]], np.float64)
+        extra = f32(extra).astype(np.float64)
+        return (np.concatenate([a, extra]), np.concatenate([b, extra]),
+                np.concatenate([c, np.zeros(len(extra))]))
+    return more
+
+
 def _dot(a, b):
     return np.sum(a * b, axis=-1)
 
@@ -351,6 +365,16 @@ BUILTINS: list[Builtin] = [
             _filtered(_geom(), lambda a, b, c: (_dot(a, a) < FLT_MAX) & (_dot(a, a) > FLT_MIN)),
             scale=lambda a, b, c, r: np.float64(1.0), out=3,
             domain="vec3, FLT_MIN < dot(x, x) < FLT_MAX (zero: NaN on every target)"),
+    # the guarded form (targets/_shared/guards.j2): normalize's formula, zero for
+    # |x|^2 <= 1e-12; inputs within 1e-5 of that threshold (where float32's dot and the
+    # float64 one may fall on either side) are not scored
+    Builtin("safe_normalize", "safe_normalize(a)", "v",
+            lambda a, b, c: np.where((_dot(a, a) > 1e-12)[:, None],
+                                     a / np.sqrt(np.maximum(_dot(a, a), 1e-300))[:, None], 0.0),
+            _filtered(_with_degenerate(_geom()), lambda a, b, c: (_dot(a, a) < FLT_MAX)
+                      & (np.abs(_dot(a, a) / 1e-12 - 1.0) > 1e-5)),
+            scale=lambda a, b, c, r: np.float64(1.0), out=3,
+            domain="vec3, dot(x, x) < FLT_MAX (|x|^2 <= 1e-12: zero on every target)"),
     Builtin("reflect", "reflect(a, b)", "v",
             lambda a, b, c: a - 2.0 * _dot(b, a)[:, None] * b, _geom(unit_a=True, unit_b=True),
             scale=lambda a, b, c, r: np.float64(1.0), out=3, domain="unit I, N"),
@@ -364,7 +388,7 @@ BY_NAME = {b.name: b for b in BUILTINS}
 
 # Builtins of the dialect that are not math on floats and are checked by the semantics tests
 # (tests/test_target_semantics.py) instead: textures, derivatives, integer ops, conditionals.
-NON_NUMERIC = ("fetch", "sample_linear", "texture_size", "ddx", "ddy", "select", "lessThan",
+NON_NUMERIC = ("split_hi", "fetch", "sample_linear", "texture_size", "ddx", "ddy", "select", "lessThan",
                "lessThanEqual", "greaterThan", "greaterThanEqual", "equal", "notEqual",
                "any", "all", "iabs", "imin", "imax", "iclamp", "idiv", "imod", "to_vec2",
                "to_vec3", "to_vec4", "to_ivec2", "to_ivec3", "to_ivec4", "float", "int")

@@ -69,6 +69,7 @@ BOUNDS: dict[str, Bound] = {
     "length": inherited(6, "sqrt(dot): dot 1.5 -> 0.75, + sqrt (4.5)"),
     "distance": inherited(6, "length(p0 - p1)"),
     "normalize": inherited(4, "x inversesqrt(dot): 0.75 + 2 + 0.5"),
+    "safe_normalize": inherited(4, "x inversesqrt(dot): 0.75 + 2 + 0.5, above 1e-12; else 0 (guards.j2)"),
     "reflect": inherited(5, "I - 2 dot(N, I) N: dot 1.5, x2N 3, + 2 roundings"),
     "refract": Bound("inherited: 6 + 2 eta^2 / sqrt(k) ULP", refract_bound),
 }

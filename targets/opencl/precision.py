@@ -33,6 +33,7 @@ BOUNDS: dict[str, Bound] = {
     "length": inherited(5, "sqrt(dot): dot 1.5 -> 0.75, + sqrt (3) (sg_length)"),
     "distance": inherited(5, "length(p0 - p1) (sg_distance)"),
     "normalize": inherited(4, "x rsqrt(dot): 0.75 + 2 + 0.5 (sg_normalize)"),
+    "safe_normalize": inherited(4, "x rsqrt(dot): 0.75 + 2 + 0.5 (sg_normalize), above 1e-12; else 0 (guards.j2)"),
     "reflect": inherited(5, "I - 2 dot(N, I) N (prelude macro)"),
     "refract": Bound("inherited: 6 + 2 eta^2 / sqrt(k) ULP (prelude)", refract_bound),
 }
