@@ -187,3 +187,19 @@ def test_exact_filter_of_a_far_off_uv_is_the_edge_texel(target):
                      defines=[EXACT_FILTERING])
     out = runner.run(req)["r"]
     np.testing.assert_array_equal(out[0, 0], [7.0, 0.0, 0.0, 3.0])
+
+
+def test_a_value_outside_the_declared_output_range_fails_within_tolerance():
+    """[stress] range: a value inside the tolerance of the reference but outside the
+    output's declared range (a negative radiance) is a failure of its own."""
+    import numpy as np
+    from shadergen.stress.engine import _judge
+    t = techniques()["skin_oily_blinn_phong"]
+    want = np.zeros((2, 2, 4))
+    got = want.copy()
+    got[1, 0, 2] = -1e-6                         # within 1e-5 of the reference, but < 0
+    args = (t, "w", "base", {}, "glsl", "specular", got, want, 1e-5, 4, [], {
+        n: np.zeros((2, 2, 4)) for n in t.inputs}, 0)
+    f, _ = _judge(*args, lo_hi=(0.0, float("inf")))
+    assert f is not None and f.why == "out of range" and f.pixel == (0, 1) and f.channel == 2
+    assert _judge(*args)[0] is None              # without the range it passes
