@@ -194,14 +194,15 @@ def stress_technique(t: Technique, variants: dict, base: dict, count: int = 8, s
         if mode == "medium":
             inputs = {k: quantize(v, "float16") if t.inputs[k].format == "float32" else v
                       for k, v in inputs.items()}
-        args = (t, where, label, params)
+        args = (t, where, label, params)          # _judge's
+        fargs = (t.name, where, label, params)    # a Failure's
         try:
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore")   # a NaN the reference makes is judged below
                 with np.errstate(all="ignore"):
                     ref = REFERENCES[t.name](inputs, params)
         except Exception as e:
-            res.failures.append(Failure(*args, "reference", "", f"raised {type(e).__name__}: "
+            res.failures.append(Failure(*fargs, "reference", "", f"raised {type(e).__name__}: "
                                         f"{e}", math.inf, seed=seed))
             continue
         lo_hi_ref = _backward_interval(t, inputs, params, domain.backward, ref) \
@@ -229,14 +230,14 @@ def stress_technique(t: Technique, variants: dict, base: dict, count: int = 8, s
                 if mode == "medium":      # the outputs are stored as float16 too
                     outs[name] = {k: quantize(a, "float16") for k, a in outs[name].items()}
             except CompileError as e:
-                res.failures.append(Failure(*args, name, "", "compile failed: " +
+                res.failures.append(Failure(*fargs, name, "", "compile failed: " +
                                             " ".join(e.head(2)), math.inf, seed=seed))
         for o in t.outputs.values():
             r = ref[o.name]
             nf = int(np.count_nonzero(~np.isfinite(np.asarray(r)[..., :o.channels])))
             if nf:
                 y, x = np.argwhere(~np.isfinite(np.asarray(r)[..., :o.channels]))[0][:2]
-                res.failures.append(Failure(*args, "reference", o.name, "NaN/Inf in the "
+                res.failures.append(Failure(*fargs, "reference", o.name, "NaN/Inf in the "
                                             "reference", math.inf, (int(x), int(y)),
                                             case=_case_at(cases, x, y),
                                             texels=_texels(t, inputs, x, y), count=nf,

@@ -12,9 +12,8 @@ from shadergen.reference.semi_layers import f64
 def semi_checker_light(inputs: dict, params: dict) -> dict:
     a, nb, bg = f64(inputs["albedo"]), f64(inputs["normal"]), f64(inputs["background"])
     n = normalize(nb[..., :3] * 2.0 - 1.0)
-    l = np.asarray(params["light_dir"], np.float64)
-    l = l / np.linalg.norm(l)
-    hv = (l + [0.0, 0.0, 1.0]) / np.linalg.norm(l + [0.0, 0.0, 1.0])
+    l = normalize(np.asarray(params["light_dir"], np.float64))    # zero for a zero light_dir
+    hv = normalize(l + [0.0, 0.0, 1.0])
     n_l = np.maximum(dot(n, l), 0.0)[..., None]
     n_h = np.maximum(dot(n, hv), 0.0)[..., None]
     lit = a[..., :3] * (params["ambient"] + n_l) + a[..., 3:4] * n_h ** params["shininess"]
