@@ -203,3 +203,39 @@ def test_a_value_outside_the_declared_output_range_fails_within_tolerance():
     f, _ = _judge(*args, lo_hi=(0.0, float("inf")))
     assert f is not None and f.why == "out of range" and f.pixel == (0, 1) and f.channel == 2
     assert _judge(*args)[0] is None              # without the range it passes
+
+
+def _strategy(p):
+    """A hypothesis strategy over a parameter's declared range (the stress rounds the values
+    to float32, as a uniform carries them)."""
+    from hypothesis import strategies as st
+    from shadergen.catalog import PARAM_COMPONENTS
+    lo, hi = p.range
+    one = st.floats(lo, hi, allow_nan=False)
+    n = PARAM_COMPONENTS[p.type]
+    return one if n == 1 else st.lists(one, min_size=n, max_size=n)
+
+
+# Open findings of this property (docs/precision.md, "Open"), not yet in the list:
+# skin_oily_blinn_phong with light and camera at one point, the normal at the half vector and
+# big_lobe 2048 (1.07e-5 against 1e-5); water_gerstner with amplitude 8 m on a 2 m wavelength
+# (5.06e-5 against 5e-5).
+@pytest.mark.parametrize("technique", ["hair_ward", "skin_cook_torrance", "shadow_dp_pcf"])
+def test_property_every_uniform_value_in_range_passes_the_stress(technique):
+    """Property (hypothesis): any uniform parameter values over the declared ranges, as the
+    base of a stress run (planted cases, constants' range ends), pass on every backend."""
+    from hypothesis import HealthCheck, given, settings
+    from hypothesis import strategies as st
+    t = techniques()[technique]
+    uniforms = {n: _strategy(p) for n, p in t.params.items() if p.uniform and p.range}
+    for name in sorted(targets()):
+        if targets()[name].emits(technique):
+            require_runner(targets()[name].runner)
+
+    @settings(max_examples=4, deadline=None, derandomize=True,
+              suppress_health_check=[HealthCheck.too_slow])
+    @given(st.fixed_dictionaries(uniforms))
+    def check(drawn):
+        r = _stress(technique, drawn)
+        assert r.ok, [(f.set_label, f.check, f.why, f.case, f.error) for f in r.failures[:3]]
+    check()
