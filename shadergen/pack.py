@@ -7,10 +7,10 @@ from __future__ import annotations
 
 import hashlib
 import json
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
-from . import __version__, ir
+from . import __version__, binaries, ir
 from .bindings import interface
 from .atomic import replace_folder, write_text
 from .catalog import techniques
@@ -23,8 +23,10 @@ SCHEMA = 2          # 2: interface, pipeline, conventions, frame, support files
 
 # What every program of every pack assumes; validation runs under the same (docs/pack.md).
 CONVENTIONS = {
-    "pixel_origin": "bottom-left: row 0 of every image is pixel y = 0 (GL's window origin); "
-                    "a host with a top-left origin flips rows on upload and readback",
+    "pixel_origin": "row 0 of every image, its first row in memory, is pixel y = 0 "
+                    "(gl_FragCoord.y = 0.5) on GL and Vulkan alike: upload and read back "
+                    "unflipped; only presentation differs (GL shows row 0 at the bottom, "
+                    "Vulkan at the top)",
     "texel_centres": "pixel (x, y) is at (x + 0.5, y + 0.5); uv = (pixel + 0.5) / sg_size",
     "address": "clamp_to_edge for every texture, nearest or linear as each input declares",
     "output_clear": [0.0, 0.0, 0.0, 0.0],
@@ -41,10 +43,28 @@ SCREEN_PIPELINE = {"blend": "none", "depth_test": False, "depth_write": False,
 class PackEntry:
     variant: Variant
     source: str
+    shipped_binary: bytes | None = None   # as read from a pack on disk (load_pack)
+    _compiled: bytes | None = field(default=None, repr=False, compare=False)
 
     @property
     def sha256(self) -> str:
         return hashlib.sha256(self.source.encode()).hexdigest()
+
+    @property
+    def binary(self) -> bytes | None:
+        """The compiled form shipped beside the source (target.toml [binary]; None for a
+        target without one): the file's bytes for a pack read from disk, else compiled from
+        the source. Raises BackendUnavailable (a tool is missing) or CompileError."""
+        if self.shipped_binary is not None:
+            return self.shipped_binary
+        return self.compiled()
+
+    def compiled(self) -> bytes | None:
+        """The source compiled as a build compiles it (cached: shadergen.binaries)."""
+        if self._compiled is None and binaries.declared(self.variant.target):
+            v = self.variant
+            self._compiled = binaries.compile_source(v.target, self.source, v.stage, v.entry)
+        return self._compiled
 
 
 @dataclass
@@ -61,6 +81,23 @@ class Pack:
         """Files every program of a target shares (the full-screen vertex program), by path."""
         return dict(v for v in (e.variant.target.vertex_program for e in self.entries) if v)
 
+    def _compiled_support(self) -> list:
+        """(target, path of the compiled form, vertex source) for each target of the pack
+        that ships compiled forms ([binary]) and has a full-screen vertex program."""
+        found = {e.variant.target.name: e.variant.target for e in self.entries}
+        return [(t, binaries.support_file(t, t.vertex_program[0]), t.vertex_program[1])
+                for _, t in sorted(found.items())
+                if binaries.declared(t) and t.vertex_program]
+
+    def support_binary_files(self) -> list[str]:
+        return [path for _, path, _ in self._compiled_support()]
+
+    def support_binaries(self) -> dict[str, bytes]:
+        """The compiled forms of the support files, by path: the vertex program's SPIR-V
+        beside its source. Raises as PackEntry.binary."""
+        return {path: binaries.compile_source(t, text, "vert")
+                for t, path, text in self._compiled_support()}
+
     def manifest(self) -> dict:
         m = {
             "schema": SCHEMA, "generator": f"shadergen {__version__}",
@@ -68,7 +105,7 @@ class Pack:
             "resolution": list(self.resolution), "error_budget": self.error_budget,
             "targets": sorted({e.variant.target.name for e in self.entries}),
             "conventions": CONVENTIONS,
-            "support": sorted(self.support),
+            "support": sorted(self.support) + sorted(self.support_binary_files()),
             "variants": [_variant_json(e) for e in self.entries],
         }
         if self.frame is not None:
@@ -87,6 +124,8 @@ def _variant_json(e: PackEntry) -> dict:
                      for p in v.uniforms],
         "outputs": [o.to_json() for o in t.outputs.values()],
         "params": {k: p.to_json() for k, p in sorted(v.params.items())},
+        **({"binary": {"file": binaries.file_for(v), "sha256": hashlib.sha256(
+            e.binary).hexdigest()}} if binaries.declared(v.target) else {}),
         "interface": interface(v),
         "pipeline": SCREEN_PIPELINE if v.stage == "frag" else None,
     }
@@ -136,11 +175,34 @@ def write_pack(pack: Pack, dest: Path) -> Path:
             f = tmp / e.variant.file
             f.parent.mkdir(parents=True, exist_ok=True)
             f.write_text(e.source, encoding="utf-8", newline="\n")
+            if binaries.declared(e.variant.target):
+                v = e.variant
+                (tmp / binaries.file_for(v)).write_bytes(
+                    _built(lambda: e.binary, f"{v.file} for target {v.target.name}", v.span))
         for path, text in pack.support.items():
             (tmp / path).write_text(text, encoding="utf-8", newline="\n")
+        for path, data in _built(pack.support_binaries, "the full-screen vertex program",
+                                 None).items():
+            (tmp / path).write_bytes(data)
         (tmp / "manifest.json").write_text(
             json.dumps(pack.manifest(), indent=2, sort_keys=True) + "\n", encoding="utf-8")
     return replace_folder(dest, fill)
+
+
+def _built(compile_, what: str, span):
+    """compile_() for writing a pack: a missing tool is exit 3, a rejected source (generated,
+    so a shadergen bug) exit 70, each with the tool's words."""
+    from .errors import ExitCode
+    from .runners.base import BackendUnavailable, CompileError
+    try:
+        return compile_()
+    except BackendUnavailable as err:
+        raise fail(f"cannot compile {what}: {err}", span,
+                   exit_code=ExitCode.MISSING_BACKEND, code="E-binary-tool")
+    except CompileError as err:
+        raise fail(f"cannot compile {what}: {err}", span,
+                   hint="this is a shadergen template bug; please report it",
+                   exit_code=ExitCode.INTERNAL, code="E-binary")
 
 
 def escape_make(path: str) -> str:
@@ -196,6 +258,14 @@ def _checked_params(mpath: Path, vj: dict, technique) -> dict[str, ir.ParamValue
     return out
 
 
+def _unhashed(vj: dict) -> dict:
+    """A variant's manifest entry without the hashes of its files (which may be edited)."""
+    out = {k: x for k, x in vj.items() if k != "sha256"}
+    if isinstance(out.get("binary"), dict):
+        out["binary"] = {k: x for k, x in out["binary"].items() if k != "sha256"}
+    return out
+
+
 def load_pack(folder: Path) -> Pack:
     """Read a pack from disk (sources as they are now, even if edited after the build).
     The manifest is checked against this shadergen: its version, the techniques' declared
@@ -240,13 +310,20 @@ def load_pack(folder: Path) -> Pack:
             src = path.read_text(encoding="utf-8")
         except OSError as e:
             raise fail(f"{mpath}: missing source {vj['file']}: {e.strerror}", code="E-pack")
-        entry = PackEntry(v, src)
+        shipped = None
+        if binaries.declared(v.target):
+            try:
+                shipped = (mpath.parent / binaries.file_for(v)).read_bytes()
+            except OSError as e:
+                raise fail(f"{mpath}: missing compiled {binaries.file_for(v)}: {e.strerror}",
+                           code="E-pack")
+        entry = PackEntry(v, src, shipped)
         # everything but the hash (sources may be edited on purpose) must be what this
         # shadergen would write for that variant: entry point, inputs, outputs, uniforms
-        expected = {k: x for k, x in _variant_json(entry).items() if k != "sha256"}
-        if {k: x for k, x in vj.items() if k != "sha256"} != expected:
-            diff = sorted(k for k in set(expected) | set(vj) - {"sha256"}
-                          if expected.get(k) != vj.get(k))
+        expected = _unhashed(_variant_json(entry))
+        if _unhashed(vj) != expected:
+            diff = sorted(k for k in set(expected) | set(_unhashed(vj))
+                          if expected.get(k) != _unhashed(vj).get(k))
             raise _pack_error(mpath, f"{vj['file']}: {', '.join(diff)} differ from what "
                                      f"this shadergen generates for {t.name}")
         if any(e.variant.file == v.file for e in entries):

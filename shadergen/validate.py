@@ -167,9 +167,13 @@ def param_values(v: Variant) -> dict:
     return {k: p.value for k, p in v.params.items()}
 
 
-def request_for(v: Variant, source: str, inputs: dict, size: tuple[int, int]) -> RunRequest:
+def request_for(v: Variant, source: str, inputs: dict, size: tuple[int, int],
+                binary: bytes | None = None) -> RunRequest:
+    # textures in declared order, whatever order `inputs` has (a manifest's sorted keys):
+    # runners bind them by position, as the sources declare them (layout(binding), argument)
     return RunRequest(
-        source=source, entry=v.entry, size=size, textures=inputs,
+        source=source, entry=v.entry, size=size, binary=binary,
+        textures={n: inputs[n] for n in v.technique.inputs},
         filters={n: i.filter for n, i in v.technique.inputs.items()},
         uniforms={uniform_name(p.name): (p.type, p.value) for p in v.uniforms},
         outputs=list(v.technique.outputs),
@@ -183,7 +187,24 @@ def run_entry(e: PackEntry, inputs: dict, size: tuple[int, int],
               device: str | None = None) -> dict[str, np.ndarray]:
     """Execute one pack entry; raises BackendUnavailable / CompileError."""
     return get_runner(e.variant.target.runner, device).run(
-        request_for(e.variant, e.source, inputs, size))
+        request_for(e.variant, e.source, inputs, size, e.binary))
+
+
+def _stale(e: PackEntry) -> str:
+    """Why a compiled module read from a pack is not what its source compiles to ("" when it
+    is, or when it came from no pack): a host runs the module, so a source edited after the
+    build must not pass validation through a module that no longer matches it (checked where
+    the compiler is installed). Raises CompileError where the source does not compile."""
+    if e.shipped_binary is None:
+        return ""
+    try:
+        if e.compiled() == e.shipped_binary:
+            return ""
+    except BackendUnavailable:   # no compiler here: the module runs as shipped, unchecked
+        return ""
+    from .binaries import file_for
+    return (f"{file_for(e.variant)} is not the compile of {e.variant.file} (edited after "
+            f"the build?): rebuild the pack")
 
 
 def _tolerance(declared: float, budget: float | None) -> float:
@@ -202,10 +223,15 @@ def _run_backend(e: PackEntry, inputs, size, ref, device: str | None,
     t0 = time.perf_counter()
     linear = v.technique.filters_linearly
     try:
-        req = request_for(v, e.source, inputs, size)
+        req = request_for(v, e.source, inputs, size, e.binary)
+        stale = _stale(e)
+        if stale:
+            return BackendResult(v.target.name, "error", stale, runner.describe(), file=v.file)
         hardware = runner.run(req)
         exact = runner.run(replace(req, defines=[EXACT_FILTERING])) if linear else hardware
         bits = runner.subtexel_bits() if linear else None
+    except BackendUnavailable as err:   # the tool compiling what it ships is missing
+        return BackendResult(v.target.name, "skipped", str(err), file=v.file)
     except CompileError as err:
         return BackendResult(v.target.name, "error",
                              "compile failed:\n" + "\n".join(err.head()), runner.describe(),

@@ -184,7 +184,7 @@ def test_a_shader_reading_the_wrong_pyramid_level_fails_frame_validation(tmp_pat
     assert not report.ok and not any(m.ok for m in win.isolated.values())
 
 
-def test_cli_validates_the_example_frame_and_refuses_a_scene_without_one():
+def test_cli_validates_the_example_frame_and_refuses_a_scene_without_one(tmp_path):
     import subprocess
     import sys
 
@@ -193,10 +193,16 @@ def test_cli_validates_the_example_frame_and_refuses_a_scene_without_one():
                               capture_output=True, text=True, timeout=600)
     if not _targets():
         pytest.skip("skipped: neither glsl nor opencl can start here")
-    r = sg("validate", "examples/frame.sg", "--frame", "--size", "64x64")
+    r = sg("validate", "examples/frame.sg", "--frame", "--size", "64x64", "--report",
+           str(tmp_path / "rep"))
     assert r.returncode == 0, r.stdout + r.stderr
     assert "frame validation passed: scene frame, 64x64" in r.stdout
     assert "**sea.surface.color** (output `sea`)" in r.stdout
+    page = (tmp_path / "rep" / "frame.html").read_text()
+    data = json.loads((tmp_path / "rep" / "frame.json").read_text())
+    imgs = re.findall(r'<img src="([^"]+)"', page)   # one picture per resource, on disk
+    assert len(imgs) == len(data["resources"]) == len(set(imgs))
+    assert all((tmp_path / "rep" / i).is_file() for i in imgs)
     r = sg("validate", "examples/glass.sg", "--frame")
     assert r.returncode == 2 and "declares no frame outputs" in r.stderr
 
@@ -211,3 +217,18 @@ def test_the_api_validates_a_frame_and_a_selection_drops_the_frame(tmp_path):
     built = api.build_scene(tmp_path / "chain.sg", output=tmp_path / "part", materials=["win"])
     assert "frame" not in json.loads((built.folder / "manifest.json").read_text())
     assert any("frame is not in the pack" in n for n in built.plan.notes)
+
+
+def test_a_pack_on_disk_validates_its_frame_and_sizes_must_fit_the_pyramid(tmp_path):
+    if not _targets():
+        pytest.skip("skipped: neither glsl nor opencl can start here")
+    (tmp_path / "chain.sg").write_text(CHAIN)
+    folder = api.build(tmp_path / "chain.sg", output=tmp_path / "pack")
+    manifest = json.loads((folder / "manifest.json").read_text())
+    assert manifest["frame"]["size_multiple"] == 8          # the pyramid's 1/8 level
+    # the manifest's reads come back in sorted order; binding follows the declaration
+    report = validate_frame(load_pack(folder), targets=_targets())
+    assert report.ok, json.dumps(report.to_json(), indent=1)[:2000]
+    with pytest.raises(ShadergenError) as e:
+        validate_frame(load_pack(folder), (60, 64), _targets())
+    assert e.value.exit_code == 2 and "--size 64x64" in str(e.value)
