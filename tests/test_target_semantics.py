@@ -44,6 +44,18 @@ def test_fract_is_x_minus_floor(target):
     assert r.tolist() == [0.75, 1.0, 0.5, 0.0, 0.0]
 
 
+def test_split_hi_clears_the_low_12_significand_bits(target):
+    """split_hi (Dekker's split, techniques/_lib/water_gerstner.j2): the high half keeps the
+    top 12 of 24 significand bits, by bits; x - split_hi(x) is exact."""
+    xs = np.array([1.3, -600.0, 7.3, 1e-20, 3.0e30], np.float32)
+    v = row(*[(x,) for x in xs])
+    r = run(target, "float x = fetch(v_in, sg_pixel).x;\n"
+            "sg_out_r = vec4(split_hi(x), x - split_hi(x), 0.0, 0.0);", {"v_in": v})[0]
+    want = (xs.view(np.int32) & np.int32(-4096)).view(np.float32)
+    assert r[:, 0].tolist() == want.tolist()
+    assert (r[:, 0].astype(np.float64) + r[:, 1]).tolist() == xs.astype(np.float64).tolist()
+
+
 def test_atan2_takes_y_then_x(target):
     v = row((1, -1), (-1, -1), (1, 0), (0, -1), (-1, 1))
     r = run(target, "vec4 v = fetch(v_in, sg_pixel);\nsg_out_r = vec4(atan2(v.x, v.y));",
