@@ -1,6 +1,7 @@
 """The `shadergen` command line. Exit codes: see errors.ExitCode and README "Exit codes"."""
 from __future__ import annotations
 
+import errno
 import functools
 import json
 import math
@@ -13,28 +14,46 @@ import click
 from . import __version__
 from .atomic import write_text
 from .catalog import techniques
-from .dsl import check_file
 from .errors import ExitCode, ShadergenError, fail
 from .api import build_scene
 from .pack import build_pack, load_pack
 from .plan import make_plan, select
-from .runners import BackendUnavailable
-from .runners.base import parse_device
+from .limits import RUN_TIMEOUT
 from .target import checked_targets, targets
+
+
+def check_file(*args, **kwargs):
+    """dsl.check_file, imported on first use (the parser costs a no-op build time)."""
+    from .dsl import check_file as check
+    return check(*args, **kwargs)
+
+
+# A full disk, a quota, a file-size limit, a read-only file system: the machine's resources,
+# not a bug, whichever write (a pack, a depfile, a report, fmt) meets them.
+_RESOURCE_ERRNOS = {errno.ENOSPC, errno.EDQUOT, errno.EFBIG, errno.EROFS}
 
 
 def _guard(fn):
     """Turn ShadergenError into diagnostics + exit code. A file that cannot be read or
-    written is bad input (2); anything else is a shadergen bug: traceback, exit 70."""
+    written, a full disk and memory running out are stated errors (2); anything else is a
+    shadergen bug: traceback, exit 70."""
     @functools.wraps(fn)
     def wrapper(*args, **kwargs):
         try:
             try:
                 return fn(*args, **kwargs)
             except OSError as e:
+                where = f" writing {e.filename}" if e.filename else ""
+                if e.errno in _RESOURCE_ERRNOS:
+                    raise fail(f"{e.strerror or e}{where}",
+                               hint="free some space (or raise the limit) and run it again",
+                               code="E-resource")
                 if e.filename is None:    # not a user's file (a library, a socket): a bug
                     raise
                 raise fail(f"cannot access {e.filename}: {e.strerror or e}", code="E-io")
+            except MemoryError:
+                raise fail("out of memory", hint="a smaller --size, fewer --jobs, or more "
+                           "memory (docs/reliability.md, Limits)", code="E-resource")
         except ShadergenError as e:
             _report_error(e, kwargs.get("as_json"))
         except (click.exceptions.Exit, click.ClickException, SystemExit, KeyboardInterrupt):
@@ -66,6 +85,8 @@ def _size(value: str | None):
     if value is None:
         return None
     try:
+        if not (value.isascii() and value.lower().count("x") == 1):   # int() reads ٣ as 3
+            raise ValueError
         w, h = (int(x) for x in value.lower().split("x"))
         if not (1 <= w <= 8192 and 1 <= h <= 8192):
             raise ValueError
@@ -311,6 +332,8 @@ def _summary(report) -> str:
 
 
 def _devices(specs, known) -> dict[str, str]:
+    from .runners import BackendUnavailable
+    from .runners.base import parse_device
     out = {}
     for s in specs:
         target, sep, spec = s.partition("=")
@@ -325,6 +348,23 @@ def _devices(specs, known) -> dict[str, str]:
             raise fail(f"--device {s!r}: {e}", hint="e.g. opencl=pocl:0 or glsl=egl:0")
         out[target] = spec
     return out
+
+
+def _explicit_devices_start(pack, devices: dict[str, str], only, timeout: float) -> None:
+    """A device asked for with --device must be there: one that cannot start is an error
+    (exit 3) rather than a skipped backend (the environment's defaults may be skipped)."""
+    from .runners import BackendUnavailable
+    from .runners.isolated import isolated_runner
+    for e in pack.entries:
+        t = e.variant.target
+        if t.name in devices and (only is None or t.name in only):
+            try:
+                isolated_runner(t.runner, devices[t.name], timeout)
+            except BackendUnavailable as err:
+                raise fail(f"--device {t.name}={devices[t.name]}: {err}",
+                           hint="`shadergen validate` without --device uses the default "
+                                "device; docs/validation.md, Devices",
+                           exit_code=ExitCode.MISSING_BACKEND, code="E-device")
 
 
 class _Progress:
@@ -389,10 +429,14 @@ class _Progress:
 @click.option("--frame", "whole_frame", is_flag=True,
               help="Run the scene's frame graph chained (every pass on what the passes before "
                    "it stored) against the chained float64 reference (docs/pack.md).")
+@click.option("--run-timeout", type=click.FloatRange(min=0.1, max=3600), default=RUN_TIMEOUT,
+              show_default=True, metavar="SECONDS",
+              help="Time limit of one backend run (compile included); a run over it is "
+                   "stopped and fails (docs/reliability.md).")
 @_guard
 def validate(source, scene, backends, materials, techniques_, size, defines, seed, as_json,
              report_dir, device_specs, progress, require_backends, allow_outside_imports,
-             markdown, jobs, whole_frame):
+             markdown, jobs, whole_frame, run_timeout):
     """Run every backend on identical inputs and diff against the float64 reference.
 
     SOURCE is a .sg file (built in memory) or a pack folder / manifest.json (validates the
@@ -432,7 +476,10 @@ def validate(source, scene, backends, materials, techniques_, size, defines, see
             raise fail(f"--target {b}: scene {pack.scene} has no {b} variants",
                        hint="it has: " + ", ".join(have))
     devices = _devices(device_specs, targets())
+    from .runners.base import check_device_variables
+    check_device_variables()
     only = list(backends) or None
+    _explicit_devices_start(pack, devices, only, run_timeout)
     if whole_frame:
         return _validate_frame(pack, _size(size), only, seed, devices, as_json, markdown,
                                require_backends, report_dir)
@@ -442,7 +489,7 @@ def validate(source, scene, backends, materials, techniques_, size, defines, see
         size_ = _size(size) or tuple(pack.resolution)
         report = validate_pack(pack, size_, only, seed, progress=bar, devices=devices,
                                jobs=jobs or default_jobs(size_, cases),
-                               keep_images=report_dir is not None)
+                               keep_images=report_dir is not None, isolate=run_timeout)
     finally:
         bar.close()
     if report_dir:

@@ -7,16 +7,20 @@ from __future__ import annotations
 
 import hashlib
 import json
+import os
+import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from . import __version__, binaries, ir
+from .atomic import Reuse, Written, write_folder, write_text
 from .bindings import interface
-from .atomic import replace_folder, write_text
 from .catalog import techniques
 from .errors import fail
+from .pack_checks import (MAX_MANIFEST_BYTES, MAX_PACK_SOURCE_BYTES, include_line,
+                          manifest_problem, shown)
 from .plan import Plan, Variant, uniform_name
-from .render import render_variant
+from .safe_io import NotRegular, TooLarge, read_regular
 from .target import targets
 
 SCHEMA = 2          # 2: interface, pipeline, conventions, frame, support files
@@ -49,6 +53,10 @@ class PackEntry:
     @property
     def sha256(self) -> str:
         return hashlib.sha256(self.source.encode()).hexdigest()
+
+    def file_spec(self) -> bytes | Reuse:
+        """What write_pack writes for it (atomic.write_folder's spelling)."""
+        return self.source.encode()
 
     @property
     def binary(self) -> bytes | None:
@@ -143,50 +151,104 @@ def _frame_json(plan: Plan) -> dict | None:
     return out
 
 
-def build_pack(plan: Plan) -> Pack:
-    return Pack(plan.scene.name, plan.scene.resolution,
-                [PackEntry(v, render_variant(v)) for v in plan.variants],
+def build_pack(plan: Plan, entry=None) -> Pack:
+    """The pack of a plan; entry(variant) makes each entry (default: rendered now)."""
+    from .render import render_variant
+    entry = entry or (lambda v: PackEntry(v, render_variant(v)))
+    return Pack(plan.scene.name, plan.scene.resolution, [entry(v) for v in plan.variants],
                 Path(plan.scene.file).name, plan.scene.settings.get("error_budget"),
                 _frame_json(plan))
 
 
+def _manifest_of(folder: Path) -> dict | None:
+    """The manifest of the pack in `folder`, if it holds one this tool wrote. A manifest
+    that is not a regular file (a FIFO would block) is no pack's."""
+    try:
+        m = json.loads(read_regular(folder / "manifest.json", MAX_MANIFEST_BYTES))
+    except (OSError, ValueError, RecursionError):
+        return None
+    ok = isinstance(m, dict) and str(m.get("generator", "")).startswith("shadergen ")
+    return m if ok else None
+
+
 def is_pack(folder: Path) -> bool:
     """Does `folder` hold a shadergen pack (a manifest.json this tool wrote)?"""
-    try:
-        m = json.loads((folder / "manifest.json").read_text(encoding="utf-8"))
-    except (OSError, ValueError):
-        return False
-    return isinstance(m, dict) and str(m.get("generator", "")).startswith("shadergen ")
+    return _manifest_of(folder) is not None
 
 
-def write_pack(pack: Pack, dest: Path) -> Path:
-    """Write the pack into dest (a folder) so that dest is always either the old or the new
-    pack (atomic.replace_folder). What dest holds is replaced only if it is empty or a
-    shadergen pack: a build never deletes a user's folder (E-not-a-pack, exit 2)."""
-    dest = Path(dest)
+def _foreign_files(folder: Path, manifest: dict, ignore: frozenset[str]) -> list[str]:
+    """Files in a pack's folder that its manifest does not name (whatever its schema calls
+    them: any string of the manifest that is the file's path counts): a user's, which a
+    rebuild would delete."""
+    named, stack = {"manifest.json", *ignore}, [manifest]
+    while stack:
+        v = stack.pop()
+        if isinstance(v, dict):
+            stack.extend(v.values())
+        elif isinstance(v, list):
+            stack.extend(v)
+        elif isinstance(v, str):
+            named.add(v)
+    return sorted(rel for d, _, files in os.walk(folder) for f in files
+                  if (rel := (Path(d) / f).relative_to(folder).as_posix()) not in named)
+
+
+def manifest_bytes(pack: Pack) -> bytes:
+    return (json.dumps(pack.manifest(), indent=2, sort_keys=True) + "\n").encode()
+
+
+def check_replaceable(dest: Path, ignore: frozenset[str] = frozenset()) -> None:
+    """What dest holds is replaced only if it is empty or a shadergen pack holding nothing
+    but its own files (and `ignore`, a depfile written into it): a build never deletes a
+    user's folder or a user's file put in a pack folder (E-not-a-pack, exit 2)."""
     real = dest.resolve() if dest.is_symlink() else dest
-    if real.exists() and not (real.is_dir() and (not any(real.iterdir()) or is_pack(real))):
+    if not real.exists() or (real.is_dir() and not any(real.iterdir())):
+        return
+    m = _manifest_of(real) if real.is_dir() else None
+    if m is None:
         raise fail(f"{dest} exists and is not a shadergen pack: refusing to replace it",
                    hint="choose an empty or new folder, or delete it yourself",
                    code="E-not-a-pack")
+    foreign = _foreign_files(real, m, ignore)
+    if foreign:
+        more = f" and {len(foreign) - 3} more" if len(foreign) > 3 else ""
+        raise fail(f"{dest} is a shadergen pack holding files it did not write "
+                   f"({', '.join(map(shown, foreign[:3]))}{more}): refusing to replace it",
+                   hint="move those files out of the pack folder (a rebuild would delete "
+                        "them), or delete them yourself", code="E-not-a-pack")
 
-    def fill(tmp: Path) -> None:
-        for e in pack.entries:
-            f = tmp / e.variant.file
-            f.parent.mkdir(parents=True, exist_ok=True)
-            f.write_text(e.source, encoding="utf-8", newline="\n")
-            if binaries.declared(e.variant.target):
-                v = e.variant
-                (tmp / binaries.file_for(v)).write_bytes(
-                    _built(lambda: e.binary, f"{v.file} for target {v.target.name}", v.span))
-        for path, text in pack.support.items():
-            (tmp / path).write_text(text, encoding="utf-8", newline="\n")
-        for path, data in _built(pack.support_binaries, "the full-screen vertex program",
-                                 None).items():
-            (tmp / path).write_bytes(data)
-        (tmp / "manifest.json").write_text(
-            json.dumps(pack.manifest(), indent=2, sort_keys=True) + "\n", encoding="utf-8")
-    return replace_folder(dest, fill)
+
+def write_pack_files(pack: Pack, dest: Path, depfile: Path | None = None) -> Written:
+    """Write the pack into dest (a folder) by atomic.write_folder's protocol: dest is always
+    the old or the new pack, whole; files whose bytes did not change keep their inode and
+    mtime, and a rebuild that changes nothing writes nothing (a depfile that will be
+    written inside the folder afterwards does not count)."""
+    dest = Path(dest)
+    check_replaceable(dest, _inside(depfile, dest))
+    files = {e.variant.file: e.file_spec() for e in pack.entries}
+    for e in pack.entries:              # compiled forms (target.toml [binary]: SPIR-V)
+        if binaries.declared(e.variant.target):
+            v = e.variant
+            files[binaries.file_for(v)] = _built(lambda e=e: e.binary,
+                                                 f"{v.file} for target {v.target.name}", v.span)
+    files.update((path, text.encode()) for path, text in pack.support.items())
+    files.update(_built(pack.support_binaries, "the full-screen vertex program", None))
+    files["manifest.json"] = manifest_bytes(pack)
+    return write_folder(dest, files, _inside(depfile, dest))
+
+
+def _inside(path: Path | None, folder: Path) -> frozenset[str]:
+    if path is None:
+        return frozenset()
+    try:
+        return frozenset([Path(path).resolve().relative_to(folder.resolve()).as_posix()])
+    except ValueError:
+        return frozenset()
+
+
+def write_pack(pack: Pack, dest: Path) -> Path:
+    """write_pack_files, returning the pack's folder."""
+    return write_pack_files(pack, dest).folder
 
 
 def _built(compile_, what: str, span):
@@ -218,6 +280,10 @@ def escape_make(path: str) -> str:
 def check_depfile_path(depfile: Path, deps: list[str]) -> None:
     """Refuse a depfile that would overwrite one of the files it lists (through a symlink
     too): `--depfile scene.sg` must not destroy the scene."""
+    if depfile.exists() and not depfile.is_file():    # /dev/null, a FIFO, a folder
+        raise fail(f"--depfile {depfile} is not a regular file: refusing to replace it",
+                   hint="write the depfile beside the pack, e.g. out/<scene>.d",
+                   code="E-depfile")
     target = depfile.resolve()
     for d in deps:
         if Path(d).resolve() == target:
@@ -227,10 +293,21 @@ def check_depfile_path(depfile: Path, deps: list[str]) -> None:
 
 
 def write_depfile(depfile: Path, target: str, deps: list[str]) -> None:
-    """Make-style depfile: one rule, sorted and escaped dependencies; written atomically."""
+    """Make-style depfile: one rule, sorted and escaped dependencies; written atomically,
+    and not at all when it already holds these bytes (a no-op build touches nothing)."""
     line = escape_make(target) + ":" + "".join(
         " \\\n  " + escape_make(d) for d in sorted(set(deps)))
+    try:
+        if Path(depfile).is_file() and \
+                Path(depfile).read_text(encoding="utf-8") == line + "\n":
+            return
+    except (OSError, ValueError):
+        pass
     write_text(depfile, line + "\n")
+
+
+# What the DSL makes of a scene, material or slot name (names are printed and are folders)
+_IDENTIFIER = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
 
 
 def _pack_error(mpath: Path, what: str) -> Exception:
@@ -273,9 +350,17 @@ def load_pack(folder: Path) -> Pack:
     folder = Path(folder)
     mpath = folder / "manifest.json" if folder.is_dir() else folder
     try:
-        m = json.loads(mpath.read_text(encoding="utf-8"))
-    except (OSError, ValueError) as e:
-        raise fail(f"cannot read pack manifest {mpath}: {e}", code="E-pack")
+        m = json.loads(read_regular(mpath, MAX_MANIFEST_BYTES).decode("utf-8"))
+    except OSError as e:
+        raise fail(f"cannot read pack manifest {mpath}: it {e.strerror}"
+                   if isinstance(e, (NotRegular, TooLarge)) else
+                   f"cannot read pack manifest {mpath}: {e.strerror or e}", code="E-pack")
+    except (ValueError, RecursionError) as e:     # RecursionError: nested ~1,000+ deep
+        why = "it is nested too deeply" if isinstance(e, RecursionError) else e
+        raise fail(f"cannot read pack manifest {mpath}: {why}", code="E-pack")
+    why = manifest_problem(m)
+    if why:
+        raise _pack_error(mpath, why)
     if not isinstance(m, dict) or m.get("schema") != SCHEMA:
         got = m.get("schema") if isinstance(m, dict) else None
         raise fail(f"{mpath}: pack schema {got!r}, this shadergen reads {SCHEMA}",
@@ -285,12 +370,14 @@ def load_pack(folder: Path) -> Pack:
                    hint="rebuild the pack with this shadergen: `shadergen build`",
                    code="E-pack-version")
     res = m.get("resolution")
-    if not (isinstance(res, list) and len(res) == 2 and
-            all(isinstance(x, int) and 1 <= x <= 8192 for x in res)) or \
+    if not (isinstance(res, list) and len(res) == 2 and     # bool is an int to isinstance
+            all(type(x) is int and 1 <= x <= 8192 for x in res)) or \
             not isinstance(m.get("variants"), list) or not isinstance(m.get("scene"), str):
         raise _pack_error(mpath, "manifest is malformed (scene, resolution or variants)")
+    if not _IDENTIFIER.fullmatch(m["scene"]):
+        raise _pack_error(mpath, f"scene name {shown(m['scene'])} is not an identifier")
     budget = m.get("error_budget")
-    if budget is not None and not (isinstance(budget, (int, float)) and 0 < budget <= 1):
+    if budget is not None and not (type(budget) in (int, float) and 0 < budget <= 1):
         raise _pack_error(mpath, f"error_budget {budget!r} is not a number in (0, 1]")
     cat, tgt, entries, root = techniques(), targets(), [], mpath.parent.resolve()
     for vj in m["variants"]:
@@ -299,21 +386,42 @@ def load_pack(folder: Path) -> Pack:
                                                       "slot")):
             raise _pack_error(mpath, "a variant lacks technique, target, file, material or slot")
         if vj["technique"] not in cat or vj["target"] not in tgt:
-            raise _pack_error(mpath, f"unknown technique or target in {vj['file']}")
+            raise _pack_error(mpath, f"unknown technique or target in {shown(vj['file'])}")
+        for key in ("material", "slot"):
+            if not _IDENTIFIER.fullmatch(vj[key]):
+                raise _pack_error(mpath, f"{shown(vj['file'])}: {key} {shown(vj[key])} is not "
+                                         f"an identifier")
         path = (mpath.parent / vj["file"]).resolve()
         if root not in path.parents:
-            raise _pack_error(mpath, f"source {vj['file']!r} lies outside the pack")
+            raise _pack_error(mpath, f"source {shown(vj['file'])} lies outside the pack")
         t = cat[vj["technique"]]
         v = Variant(vj["material"], vj["slot"], t, tgt[vj["target"]],
                     _checked_params(mpath, vj, t))
         try:
-            src = path.read_text(encoding="utf-8")
+            src = read_regular(path, MAX_PACK_SOURCE_BYTES).decode("utf-8")
+        except (NotRegular, TooLarge) as e:
+            raise _pack_error(mpath, f"source {vj['file']} {e.strerror}")
         except OSError as e:
             raise fail(f"{mpath}: missing source {vj['file']}: {e.strerror}", code="E-pack")
+        except UnicodeDecodeError as e:
+            raise _pack_error(mpath, f"source {vj['file']} is not UTF-8 text ({e.reason} at "
+                                     f"byte {e.start})")
+        inc = include_line(src)
+        if inc:      # a compiler would read that file into its log, and so into the report
+            raise fail(f"{mpath.parent / vj['file']}:{inc[0]}: #{inc[1]} in a pack source "
+                       f"is refused: validation reads no file but the pack's",
+                       hint="a shadergen source includes nothing; rebuild the pack",
+                       code="E-pack-include")
         shipped = None
-        if binaries.declared(v.target):
+        if binaries.declared(v.target):    # the compiled form: as untrusted as the source
+            bpath = (mpath.parent / binaries.file_for(v)).resolve()
+            if root not in bpath.parents:
+                raise _pack_error(mpath, f"compiled {shown(binaries.file_for(v))} lies outside "
+                                         f"the pack")
             try:
-                shipped = (mpath.parent / binaries.file_for(v)).read_bytes()
+                shipped = read_regular(bpath, MAX_PACK_SOURCE_BYTES)
+            except (NotRegular, TooLarge) as e:
+                raise _pack_error(mpath, f"compiled {binaries.file_for(v)} {e.strerror}")
             except OSError as e:
                 raise fail(f"{mpath}: missing compiled {binaries.file_for(v)}: {e.strerror}",
                            code="E-pack")
