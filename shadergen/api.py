@@ -15,9 +15,12 @@ technique declares (8-bit, half), exactly as validation does.
 """
 from __future__ import annotations
 
+import functools
 import importlib
+import os
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from .catalog import Technique, techniques
 from .errors import ShadergenError, fail  # noqa: F401  (re-exported)
@@ -25,6 +28,13 @@ from .ir import ParamValue
 from .pack import Pack, PackEntry, build_pack
 from .plan import Plan, Variant, make_plan
 from .target import targets
+
+if TYPE_CHECKING:         # annotations only: these load on first use (see _LAZY)
+    import numpy as np
+
+    from .metrics import Metrics, compare  # noqa: F401
+    from .runners import BackendUnavailable, CompileError  # noqa: F401
+    from .validate import CaseResult, Report
 
 # Names this module re-exports from the execution side (numpy, the runners, validation):
 # imported when first asked for, so `build` never pays for them (docs/performance.md).
@@ -194,28 +204,65 @@ class Built:
     """What a build produced: the pack folder, the plan it came from, the checked program
     (its warnings), and the files the pack depends on (the depfile's list)."""
     folder: Path
-    plan: Plan
+    plan: Plan | None         # None: a no-op rebuild that read nothing (buildcache)
     program: object
-    deps: list[str]
+    source: str
+    recorded: dict | None = None     # the build record (buildcache), when there is one
+
+    @property
+    def summary(self) -> dict:
+        """Variants, techniques and targets written (what `build` prints)."""
+        if self.plan is None:           # a no-op rebuild: what its record says
+            return self.recorded["summary"]
+        return {"variants": len(self.plan.variants), "techniques": self.plan.techniques,
+                "targets": self.plan.targets}
+
+    @functools.cached_property
+    def deps(self) -> list[str]:
+        return build_deps(self.source, self.plan, self.program)
+
+
+def build_deps(source: str, plan: Plan, prog) -> list[str]:
+    """Every file a build read: the scene, its imports, the templates and declarations."""
+    from .render import template_files
+    return sorted(set(prog.sources) | {source} |
+                  {str(p) for v in plan.variants for p in template_files(v)})
 
 
 def build_scene(source: str | Path, out_dir: str | Path = "out", *, output=None,
                 scene: str | None = None, targets=None, materials=(), techniques_=(),
                 depfile: str | Path | None = None, allow_outside_imports: bool = False,
-                on_plan=None, defines=(), include=()) -> Built:
+                on_plan=None, defines=(), include=(), reuse_unchanged: bool = False,
+                jobs: int = 1) -> Built:
     """`shadergen build` (the CLI calls this): check, plan, select, write the pack atomically
     into `output` (else `out_dir`/<scene>/), then the depfile. Every refusal (an unknown
     target or selection, a depfile that names an input or cannot spell a path, a folder that
     is not a pack) comes before anything is written. `on_plan(plan, program)` runs before
     writing. `defines`: "KEY=VALUE" strings, as `-D` (shadergen.overrides). `include`:
-    folders of user techniques, as `-I` (resources.add_technique_roots; trusted code)."""
+    folders of user techniques, as `-I` (resources.add_technique_roots; trusted code).
+    `reuse_unchanged`: return at once, reading nothing, when this very request was built
+    before and nothing it read or wrote has changed (buildcache.unchanged_build; the CLI
+    asks unless --plan, as on_plan is then not called). Never with -I. `jobs`: processes
+    rendering (incremental.render_all; the same bytes)."""
+    from . import buildcache
+    started = buildcache.now_ns()
+    request = None
+    if reuse_unchanged and not include:
+        request = {"source": str(source), "cwd": os.getcwd(), "out_dir": str(out_dir),
+                   "output": None if output is None else str(output), "scene": scene,
+                   "targets": None if targets is None else list(targets),
+                   "materials": list(materials), "techniques": list(techniques_),
+                   "depfile": None if depfile is None else str(depfile),
+                   "allow_outside_imports": allow_outside_imports, "defines": list(defines)}
+        request = buildcache.request_key(request)
+        hit = buildcache.unchanged_build(request, None if depfile is None else Path(depfile))
+        if hit is not None:
+            return Built(Path(hit["folder"]), None, None, str(source), hit)
     from .resources import add_technique_roots
     add_technique_roots(include)
     from .overrides import apply_defines
-    from .buildcache import write_plan
-    from .pack import check_depfile_path, escape_make, write_depfile
+    from .pack import check_depfile_path, escape_make, inside, write_depfile
     from .plan import select
-    from .render import template_files
     from .target import checked_targets
     targets = checked_targets(targets)
     source = str(source)
@@ -227,16 +274,25 @@ def build_scene(source: str | Path, out_dir: str | Path = "out", *, output=None,
     if on_plan:
         on_plan(plan, prog)
     dest = Path(output) if output else Path(out_dir) / sc.name
-    deps = sorted(set(prog.sources) | {source} |
-                  {str(p) for v in plan.variants for p in template_files(v)})
     if depfile is not None:
+        deps = build_deps(source, plan, prog)
         check_depfile_path(Path(depfile), deps)
         for d in deps + [str(dest / "manifest.json")]:
             escape_make(d)
-    dest = write_plan(plan, dest, Path(depfile) if depfile is not None else None).folder
+    from .incremental import write_plan
+    written = write_plan(plan, dest, None if depfile is None else Path(depfile), jobs)
+    dest, text = written.folder, None
     if depfile is not None:
-        write_depfile(Path(depfile), str(dest / "manifest.json"), deps)
-    return Built(dest, plan, prog, deps)
+        text = write_depfile(Path(depfile), str(dest / "manifest.json"), deps)
+    built = Built(dest, plan, prog, source)
+    if request is not None:
+        in_pack = inside(None if depfile is None else Path(depfile), dest)
+        buildcache.record_build(request, started, list(prog.sources) + [source], dest,
+                                built.summary, not prog.warnings and not plan.notes,
+                                None if depfile is None else Path(depfile),
+                                next(iter(in_pack), None), text)
+        built.recorded = {"request": request}
+    return built
 
 
 def build(source: str | Path, out_dir: str | Path = "out", scene: str | None = None,
@@ -249,7 +305,7 @@ def build(source: str | Path, out_dir: str | Path = "out", scene: str | None = N
     returns the pack folder."""
     return build_scene(source, out_dir, output=output, scene=scene, targets=targets,
                        materials=materials, techniques_=techniques, depfile=depfile,
-                       defines=defines, include=include).folder
+                       defines=defines, include=include, reuse_unchanged=True).folder
 
 
 def inspect(pack: str | Path) -> dict:

@@ -32,13 +32,10 @@ where it did (the file or folder it names is replaced).
 """
 from __future__ import annotations
 
-import ctypes
 import errno
 import os
-import shutil
 import stat
 import sys
-import tempfile
 import time
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
@@ -66,6 +63,7 @@ def write_text(path: str | Path, text: str) -> Path:
         raise PermissionError(13, "the file is read-only", str(path))
     path.parent.mkdir(parents=True, exist_ok=True)
     mode = path.stat().st_mode & 0o7777 if path.exists() else 0o666 & ~_umask()
+    import tempfile
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.")
     try:
         with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as f:
@@ -76,6 +74,19 @@ def write_text(path: str | Path, text: str) -> Path:
         os.unlink(tmp)
         raise
     return path
+
+
+def write_if_changed(path: str | Path, text: str) -> bool:
+    """write_text, unless the file already holds exactly text (then nothing is touched:
+    a no-op build leaves every mtime); True when written."""
+    try:
+        p = Path(path)
+        if p.is_file() and p.read_text(encoding="utf-8") == text:
+            return False
+    except (OSError, ValueError):
+        pass
+    write_text(path, text)
+    return True
 
 
 # --- the folder protocol ----------------------------------------------------------------
@@ -162,6 +173,7 @@ def _renameat2(src: Path, dst: Path, flags: int) -> bool:
     """renameat2(2); False where the platform or the file system has no such call."""
     if not sys.platform.startswith("linux"):
         return False
+    import ctypes
     libc = _libc()
     fn = getattr(libc, "renameat2", None)
     if fn is None:
@@ -179,6 +191,7 @@ _LIBC = None
 
 def _libc():
     global _LIBC
+    import ctypes
     if _LIBC is None:
         _LIBC = ctypes.CDLL(None, use_errno=True)
     return _LIBC
@@ -235,6 +248,7 @@ _GRACE_S = 2.0
 
 def clean_stale(dest: Path) -> list[Path]:
     """Delete the temporaries that dead builds of dest left beside it; returns them."""
+    import shutil
     removed = []
     if fcntl is None:
         return removed
@@ -292,11 +306,13 @@ def write_folder(dest: str | Path, files: Mapping[str, bytes | Reuse],
     dest = Path(dest)
     if dest.is_symlink():            # replace the folder the link names; the link stays
         dest = dest.resolve()
+    import shutil
+    import tempfile
     dest.parent.mkdir(parents=True, exist_ok=True)
     clean_stale(dest)
     now = scan(dest)
     if now is not None and _unchanged(dest, files, now, ignore):
-        return Written(dest, False, [], now)
+        return Written(dest, False, [], {k: v for k, v in now.items() if k not in ignore})
     now = now or {}
     tmp = Path(tempfile.mkdtemp(dir=dest.parent, prefix=f".{dest.name}.tmp-"))
     lock = _lock(tmp)
@@ -333,6 +349,7 @@ def write_folder(dest: str | Path, files: Mapping[str, bytes | Reuse],
 def replace_folder(dest: str | Path, fill: Callable[[Path], None]) -> Path:
     """Build a folder with fill(folder) and swap it in for dest by the protocol above (every
     file reused where its bytes are unchanged); on any failure dest is left as it was."""
+    import tempfile
     with tempfile.TemporaryDirectory() as staging:
         fill(Path(staging))
         files = {rel: (Path(staging) / rel).read_bytes()

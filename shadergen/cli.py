@@ -209,9 +209,11 @@ def fmt(files, check_only, to_stdout):
 @click.option("-q", "--quiet", is_flag=True, help="Print nothing but errors and warnings.")
 @click.option("--allow-outside-imports", is_flag=True,
               help="Allow `import` of files outside FILE's folder.")
+@click.option("--jobs", "-j", type=click.IntRange(min=1), default=1, show_default=True,
+              help="Processes rendering side by side (the pack is the same byte for byte).")
 @_guard
 def build(file, scene, out_dir, output, only, materials, techniques_, depfile, defines,
-          show_plan, quiet, allow_outside_imports):
+          show_plan, quiet, allow_outside_imports, jobs):
     """Generate the shader pack of a scene: OUT/<scene>/manifest.json + sources.
 
     \b
@@ -228,11 +230,16 @@ def build(file, scene, out_dir, output, only, materials, techniques_, depfile, d
     built = build_scene(file, out_dir, output=output, scene=scene, targets=only,
                         materials=materials, techniques_=techniques_, depfile=depfile,
                         allow_outside_imports=allow_outside_imports, on_plan=show,
-                        defines=defines)
+                        defines=defines, reuse_unchanged=not show_plan, jobs=jobs)
+    s, said = built.summary, ""
     if not quiet:
-        plan = built.plan
-        click.echo(f"wrote {built.folder}/ ({len(plan.variants)} variant(s): "
-                   f"{', '.join(plan.techniques)} x {', '.join(plan.targets)})")
+        said = (f"wrote {built.folder}/ ({s['variants']} variant(s): "
+                f"{', '.join(s['techniques'])} x {', '.join(s['targets'])})\n")
+        click.echo(said, nl=False)
+    from . import quick
+    if quick.ARGV is not None and built.recorded and "request" in built.recorded:
+        from .buildcache import record_command
+        record_command(quick.ARGV, built.recorded["request"], said)
 
 
 def _cell(x: float) -> str:

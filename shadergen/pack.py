@@ -10,8 +10,8 @@ import json
 from dataclasses import dataclass
 from pathlib import Path
 
-from . import __version__, ir
-from .atomic import Reuse, Written, write_folder, write_text
+from . import __version__, ir, jsonfmt
+from .atomic import Reuse, Written, write_folder, write_if_changed
 from .catalog import techniques
 from .errors import fail
 from .plan import Plan, Variant, uniform_name
@@ -84,7 +84,7 @@ def is_pack(folder: Path) -> bool:
 
 
 def manifest_bytes(pack: Pack) -> bytes:
-    return (json.dumps(pack.manifest(), indent=2, sort_keys=True) + "\n").encode()
+    return (jsonfmt.dumps(pack.manifest()) + "\n").encode()
 
 
 def check_replaceable(dest: Path) -> None:
@@ -106,10 +106,11 @@ def write_pack_files(pack: Pack, dest: Path, depfile: Path | None = None) -> Wri
     check_replaceable(dest)
     files = {e.variant.file: e.file_spec() for e in pack.entries}
     files["manifest.json"] = manifest_bytes(pack)
-    return write_folder(dest, files, _inside(depfile, dest))
+    return write_folder(dest, files, inside(depfile, dest))
 
 
-def _inside(path: Path | None, folder: Path) -> frozenset[str]:
+def inside(path: Path | None, folder: Path) -> frozenset[str]:
+    """{path relative to folder} if path lies in folder, else {}."""
     if path is None:
         return frozenset()
     try:
@@ -144,18 +145,18 @@ def check_depfile_path(depfile: Path, deps: list[str]) -> None:
                        code="E-depfile")
 
 
-def write_depfile(depfile: Path, target: str, deps: list[str]) -> None:
-    """Make-style depfile: one rule, sorted and escaped dependencies; written atomically,
-    and not at all when it already holds these bytes (a no-op build touches nothing)."""
-    line = escape_make(target) + ":" + "".join(
-        " \\\n  " + escape_make(d) for d in sorted(set(deps)))
-    try:
-        if Path(depfile).is_file() and \
-                Path(depfile).read_text(encoding="utf-8") == line + "\n":
-            return
-    except (OSError, ValueError):
-        pass
-    write_text(depfile, line + "\n")
+def depfile_text(target: str, deps: list[str]) -> str:
+    """Make-style depfile: one rule, sorted and escaped dependencies."""
+    return escape_make(target) + ":" + "".join(
+        " \\\n  " + escape_make(d) for d in sorted(set(deps))) + "\n"
+
+
+def write_depfile(depfile: Path, target: str, deps: list[str]) -> str:
+    """Write depfile_text atomically, and not at all when the file already holds it (a
+    no-op build touches nothing); returns the text."""
+    text = depfile_text(target, deps)
+    write_if_changed(depfile, text)
+    return text
 
 
 def _pack_error(mpath: Path, what: str) -> Exception:

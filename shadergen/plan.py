@@ -129,7 +129,8 @@ def select(variants: list, materials=(), techniques_=()) -> list:
         if name not in needed:
             needed.add(name)
             todo += list(cat[name].requires)
-    return [x for x in variants if x in kept or
+    kept_ids = {id(x) for x in kept}      # by identity: comparing dataclasses is quadratic
+    return [x for x in variants if id(x) in kept_ids or
             (var(x).material == SCENE_PASS and var(x).technique.name in needed)]
 
 

@@ -24,9 +24,22 @@ def _env() -> jinja2.Environment:
         loader=jinja2.FileSystemLoader([str(r) for r in technique_roots()] +  # -I roots too
                                        [str(targets_root())]),
         undefined=jinja2.StrictUndefined, trim_blocks=True, lstrip_blocks=True,
-        keep_trailing_newline=True, autoescape=False)
+        keep_trailing_newline=True, autoescape=False, bytecode_cache=_bytecode_cache())
 
 
+def _bytecode_cache() -> jinja2.BytecodeCache | None:
+    """Compiled templates kept across processes (keyed by each template's source hash, so
+    an edited one is compiled again): compiling them all costs a cold build ~110 ms."""
+    from .buildcache import cache_dir
+    folder = cache_dir() / "jinja"
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except OSError:
+        return None
+    return jinja2.FileSystemBytecodeCache(str(folder))
+
+
+@functools.lru_cache(maxsize=4096)
 def _rel(path) -> str:
     return path.relative_to(path.parents[1]).as_posix()
 
@@ -76,18 +89,24 @@ def template_files(v: Variant) -> list[Path]:
     changes the output): the templates, includes and imports followed, and the declarations
     whose values are folded in, technique.toml and the target.toml of the target and of
     every target it inherits."""
-    todo = [_rel(p) for p in (v.technique.template_path, v.technique.functions_path,
-                              v.target.prelude_path, v.target.entry_path_for(v.stage))
-            if p.is_file()]
+    return list(_template_files(
+        (v.technique.template_path, v.technique.functions_path, v.target.prelude_path,
+         v.target.entry_path_for(v.stage)),
+        (v.technique.folder / "technique.toml",) +
+        tuple(f / "target.toml" for f in v.target.lineage)))
+
+
+@functools.cache      # one answer per technique, target and stage: not per variant
+def _template_files(templates: tuple[Path, ...], declarations: tuple[Path, ...]
+                    ) -> tuple[Path, ...]:
+    todo = [_rel(p) for p in templates if p.is_file()]
     seen: dict[str, Path] = {}
     while todo:
         name = todo.pop()
         if name not in seen:
             seen[name], refs = _file_and_references(name)
             todo += refs
-    declarations = [v.technique.folder / "technique.toml"] + \
-        [f / "target.toml" for f in v.target.lineage]
-    return sorted(set(seen.values()) | {p for p in declarations if p.is_file()})
+    return tuple(sorted(set(seen.values()) | {p for p in declarations if p.is_file()}))
 
 
 def extra_bodies(v: Variant) -> list[dict]:

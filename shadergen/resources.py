@@ -80,6 +80,7 @@ def add_technique_roots(paths) -> list[Path]:
     catalog.techniques.cache_clear()
     render._env.cache_clear()
     render._file_and_references.cache_clear()
+    render._template_files.cache_clear()
     try:
         found = catalog.techniques()
     except BaseException:
@@ -87,6 +88,7 @@ def add_technique_roots(paths) -> list[Path]:
         catalog.techniques.cache_clear()
         render._env.cache_clear()
         render._file_and_references.cache_clear()
+        render._template_files.cache_clear()
         raise
     for t in found.values():
         if t.folder.parent in new:

@@ -69,7 +69,19 @@ _ESCAPES = {'"': '"', "\\": "\\", "/": "/", "n": "\n", "t": "\t"}
 
 def _parser(callbacks: dict) -> lark.Lark:
     return lark.Lark(GRAMMAR, parser="lalr", propagate_positions=True, maybe_placeholders=True,
-                     lexer_callbacks=callbacks, cache=False)
+                     lexer_callbacks=callbacks, cache=_lark_cache())
+
+
+def _lark_cache() -> str | bool:
+    """Where lark keeps the analysed grammar (a build saves building the LALR tables, about
+    45 ms): the build cache's folder (lark checks the grammar's hash inside the file, so a
+    stale one is rebuilt). False, no cache, when that folder cannot be made."""
+    from ..buildcache import cache_dir
+    try:
+        cache_dir().mkdir(parents=True, exist_ok=True)
+    except OSError:
+        return False
+    return str(cache_dir() / "lark-dsl-grammar.cache")
 
 
 @functools.cache

@@ -23,10 +23,16 @@ def table(name: str):
     return deco
 
 
+_LOADED: list[bool] = []
+
+
 def all_tables() -> dict[str, Callable]:
-    """Every registered table (each module of this package registers its own)."""
-    import importlib
-    import pkgutil
-    for m in pkgutil.iter_modules(__path__):
-        importlib.import_module(f"{__name__}.{m.name}")
+    """Every registered table (each module of this package registers its own; imported
+    once a process: every rendered variant asks)."""
+    if not _LOADED:
+        import importlib
+        import pkgutil
+        for m in pkgutil.iter_modules(__path__):
+            importlib.import_module(f"{__name__}.{m.name}")
+        _LOADED.append(True)
     return TABLES

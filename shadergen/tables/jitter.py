@@ -29,7 +29,51 @@ def poisson_bound(n: int) -> float:
 @functools.cache
 def _poisson(n: int) -> tuple[np.ndarray, float]:
     """Dart throwing with a fixed seed: start at 0.8 x the packing bound and shrink the
-    distance 3 % per failed round of 4000 darts; returns (points, guaranteed min distance)."""
+    distance 3 % per failed round of 4000 darts; returns (points, guaranteed min distance).
+
+    Dart k of a round is (sqrt(u[2k]), 2 pi u[2k+1]) of the generator's stream, and is kept
+    when it is at least d from every dart kept before it. Computed greedily: each kept dart
+    strikes out, in one array operation, every later dart within d of it, so a round costs
+    one operation per kept dart, not one per dart. The stream, the trigonometry (math's, per
+    dart) and every comparison are those of the one-dart-at-a-time loop, so the table is
+    the same to the bit (tests/test_incremental.py checks it against that loop)."""
+    rng = np.random.default_rng(7919 + n)
+    d = 0.8 * min(poisson_bound(n), 2.0)
+    darts = 4000
+    while True:
+        u = rng.uniform(size=2 * darts)           # = 2 * darts scalar uniform() calls
+        r, a = np.sqrt(u[0::2]), (2 * math.pi) * u[1::2]
+        angles = a.tolist()
+        c = np.stack([r * np.fromiter(map(math.cos, angles), float, darts),
+                      r * np.fromiter(map(math.sin, angles), float, darts)], -1)
+        alive = np.ones(darts, bool)
+        kept, i = [], 0
+        while True:
+            ahead = np.flatnonzero(alive[i:])
+            if ahead.size == 0:
+                break
+            i += int(ahead[0])
+            kept.append(i)
+            if len(kept) == n:
+                return c[kept].copy(), d
+            alive[i + 1:] &= _far_enough(c[i + 1:] - c[i], d)
+            i += 1
+        d *= 0.97
+
+
+def _far_enough(delta: np.ndarray, d: float) -> np.ndarray:
+    """np.hypot(*delta.T) >= d, exactly, at the price of squares: hypot is computed only
+    where the squared length is too close to d^2 for the squares to decide."""
+    q = delta[:, 0] * delta[:, 0] + delta[:, 1] * delta[:, 1]
+    out = q >= d * d
+    near = np.flatnonzero(np.abs(q - d * d) <= 1e-9 * d * d)
+    if near.size:
+        out[near] = np.hypot(delta[near, 0], delta[near, 1]) >= d
+    return out
+
+
+def _poisson_one_dart_at_a_time(n: int) -> tuple[np.ndarray, float]:
+    """The plain loop _poisson computes (kept for the test that they agree)."""
     rng = np.random.default_rng(7919 + n)
     d = 0.8 * min(poisson_bound(n), 2.0)
     while True:

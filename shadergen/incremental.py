@@ -1,0 +1,83 @@
+"""Incremental rendering: a variant whose key (buildcache.variant_key) is the one recorded
+for its file by the last build of the same pack folder is not rendered again; its file is
+reused (atomic.Reuse: hard-linked, inode and mtime kept) and its sha256 is the recorded one.
+"""
+from __future__ import annotations
+
+import multiprocessing as mp
+from pathlib import Path
+
+from .atomic import Identity, Reuse, Written
+from .buildcache import Record, generator_fingerprint, variant_key
+from .pack import PackEntry, build_pack, write_pack_files
+from .plan import Plan, Variant
+
+
+class ReusedEntry(PackEntry):
+    """An unchanged variant: its sha256 from the record; its source rendered only if someone
+    asks for it, or if the file it reuses turns out to be gone or changed."""
+
+    def __init__(self, variant: Variant, sha256: str, ident: Identity):
+        self.variant, self._sha256, self._ident, self._source = variant, sha256, ident, None
+
+    @property
+    def sha256(self) -> str:
+        return self._sha256
+
+    @property
+    def source(self) -> str:
+        if self._source is None:
+            from .render import render_variant
+            self._source = render_variant(self.variant)
+        return self._source
+
+    def file_spec(self) -> Reuse:
+        return Reuse(self._ident, lambda: self.source.encode())
+
+
+def write_plan(plan: Plan, dest: Path, depfile: Path | None = None, jobs: int = 1) -> Written:
+    """Render what changed since the last build of dest (in `jobs` processes) and write the
+    pack (pack.write_pack_files: only changed files are written, a no-op touches nothing)."""
+    record, keys, fingerprint = Record(Path(dest)), {}, generator_fingerprint()
+    hits = [record.reusable(variant_key(v, fingerprint), v.file) for v in plan.variants]
+    todo = [v for v, hit in zip(plan.variants, hits) if hit is None]
+    sources = iter(render_all(todo, jobs))
+
+    def entry(v: Variant) -> PackEntry:
+        hit = hits[len(keys)]
+        e = ReusedEntry(v, *hit) if hit else PackEntry(v, next(sources))
+        keys[variant_key(v, fingerprint)] = (v.file, e.sha256)
+        return e
+    pack = build_pack(plan, entry)
+    written = write_pack_files(pack, dest, depfile)
+    record.save(keys, written)
+    return written
+
+
+# Below this many variants a pool costs more than it saves.
+_POOL_MIN = 32
+
+
+def render_all(variants: list[Variant], jobs: int = 1) -> list[str]:
+    """render_variant of each, in order; in `jobs` forked processes when there are enough
+    to share (the same function on the same data: byte-identical to jobs=1). Where the
+    system cannot fork, one process."""
+    from .render import render_variant
+    if jobs <= 1 or len(variants) < _POOL_MIN or "fork" not in mp.get_all_start_methods():
+        return [render_variant(v) for v in variants]
+    global _TODO
+    _TODO = variants            # inherited by the forked workers: nothing is pickled in
+    try:
+        with mp.get_context("fork").Pool(jobs) as pool:
+            chunk = max(1, len(variants) // (jobs * 8))
+            return pool.map(_render_at, range(len(variants)), chunksize=chunk)
+    finally:
+        _TODO = []
+
+
+_TODO: list[Variant] = []
+
+
+def _render_at(i: int) -> str:
+    from .render import render_variant
+    return render_variant(_TODO[i])
