@@ -19,7 +19,8 @@ The folder protocol (`write_folder`, used by every pack build; docs/performance.
    uses `RENAME_NOREPLACE`, and falls back to an exchange if a concurrent build got there
    first, so two builds never fail with "Directory not empty": the last swap wins, and each
    build deletes only the folder it swapped out.
-5. What was swapped out is deleted; a kill before that leaves a stale temporary (step 1).
+5. What was swapped out is deleted (a big folder by a detached process, so the build does
+   not wait on thousands of unlinks); a kill before that leaves a stale temporary (step 1).
 
 Elsewhere (macOS, Windows, or a file system without RENAME_EXCHANGE) step 4 is two renames
 (old folder aside, new one in), so for that instant a reader can find the folder missing; a
@@ -69,6 +70,22 @@ def write_text(path: str | Path, text: str) -> Path:
         with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as f:
             f.write(text)
         os.chmod(tmp, mode)
+        os.replace(tmp, path)
+    except BaseException:
+        os.unlink(tmp)
+        raise
+    return path
+
+
+def write_bytes(path: str | Path, data: bytes) -> Path:
+    """Create or replace a file atomically with data (a cache entry: no mode kept)."""
+    import tempfile
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.")
+    try:
+        with os.fdopen(fd, "wb") as f:
+            f.write(data)
         os.replace(tmp, path)
     except BaseException:
         os.unlink(tmp)
@@ -342,8 +359,31 @@ def write_folder(dest: str | Path, files: Mapping[str, bytes | Reuse],
     finally:
         if lock is not None:
             os.close(lock)
-    shutil.rmtree(tmp, ignore_errors=True)      # now the folder dest named before
+    _delete(tmp, len(now))                      # now the folder dest named before
     return Written(dest, True, written, identities)
+
+
+# Deleting a folder of this many files or more is left to a detached process: on some file
+# systems it costs seconds (a 1,000-material pack's rmdirs), and nobody waits on it.
+_DELETE_AWAY = 512
+
+
+def _delete(folder: Path, files: int) -> None:
+    """Delete a swapped-out folder; a big one in the background (if that process dies, the
+    folder is a stale temporary that the next build removes: step 1)."""
+    import shutil
+    if files >= _DELETE_AWAY:
+        import subprocess
+        try:
+            subprocess.Popen([sys.executable, "-c", "import shutil, sys; "
+                              "shutil.rmtree(sys.argv[1], ignore_errors=True)", str(folder)],
+                             stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
+                             stderr=subprocess.DEVNULL, start_new_session=True,
+                             close_fds=True)
+            return
+        except OSError:
+            pass
+    shutil.rmtree(folder, ignore_errors=True)
 
 
 def replace_folder(dest: str | Path, fill: Callable[[Path], None]) -> Path:

@@ -39,14 +39,15 @@ def write_plan(plan: Plan, dest: Path, depfile: Path | None = None, jobs: int = 
     """Render what changed since the last build of dest (in `jobs` processes) and write the
     pack (pack.write_pack_files: only changed files are written, a no-op touches nothing)."""
     record, keys, fingerprint = Record(Path(dest)), {}, generator_fingerprint()
-    hits = [record.reusable(variant_key(v, fingerprint), v.file) for v in plan.variants]
+    vkeys = [variant_key(v, fingerprint) for v in plan.variants]
+    hits = [record.reusable(k, v.file) for k, v in zip(vkeys, plan.variants)]
     todo = [v for v, hit in zip(plan.variants, hits) if hit is None]
-    sources = iter(render_all(todo, jobs))
+    sources, at = iter(render_all(todo, jobs)), iter(range(len(vkeys)))
 
     def entry(v: Variant) -> PackEntry:
-        hit = hits[len(keys)]
-        e = ReusedEntry(v, *hit) if hit else PackEntry(v, next(sources))
-        keys[variant_key(v, fingerprint)] = (v.file, e.sha256)
+        i = next(at)
+        e = ReusedEntry(v, *hits[i]) if hits[i] else PackEntry(v, next(sources))
+        keys[vkeys[i]] = (v.file, e.sha256)
         return e
     pack = build_pack(plan, entry)
     written = write_pack_files(pack, dest, depfile)

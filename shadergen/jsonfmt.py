@@ -1,6 +1,6 @@
 """`json.dumps(obj, indent=2, sort_keys=True)`, byte for byte, at about twice its speed: with
 an indent the standard library falls back to its pure-Python encoder, and a pack's manifest
-is megabytes of it (docs/performance.md). tests/test_incremental.py checks the equality."""
+is megabytes of it (docs/performance.md). tests/test_speedups.py checks the equality."""
 from __future__ import annotations
 
 import json

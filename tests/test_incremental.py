@@ -3,7 +3,6 @@ no file, a one-material change rewrites only that material's files and the manif
 what an incremental build writes is byte for byte what a clean build writes."""
 from __future__ import annotations
 
-import json
 import os
 import subprocess
 import sys
@@ -13,7 +12,7 @@ import pytest
 
 from click.testing import CliRunner
 
-from shadergen import atomic, jsonfmt
+from shadergen import atomic
 from shadergen.cli import main
 from shadergen.synthetic import many_materials
 from shadergen.testing import EXAMPLES
@@ -104,13 +103,6 @@ def test_a_template_edit_rerenders_and_an_edited_pack_file_is_restored(tmp_path)
     f.write_text(f.read_text() + "// edited\n")
     build(scene, "--out", out)
     assert files(out / "skin") == want
-
-
-def test_the_fast_manifest_encoder_is_json_dumps_indent_2():
-    samples = [{}, {"b": [1, 2.5, -0.0, 1e-7, 1e300, True, None, "é\n\"", [], {}]},
-               {"a": {"z": [{"y": 3}], "x": float("nan")}}, [float("inf"), -1, "x"]]
-    for s in samples:
-        assert jsonfmt.dumps(s) == json.dumps(s, indent=2, sort_keys=True)
 
 
 def test_reused_files_are_hard_links_of_the_old_ones(tmp_path):

@@ -17,7 +17,8 @@ from ..catalog import Param, Technique, techniques
 from ..errors import Diagnostic, ExitCode, ShadergenError, Span, fail
 from ..target import targets
 from . import ast
-from .parser import MAX_SOURCE_BYTES, parse_recovering
+from .parsecache import parse_cached
+from .parser import MAX_SOURCE_BYTES
 from .reserved import name_problem
 from .types import Converter, Type, example, parse_type
 
@@ -358,7 +359,7 @@ class _Loader:
         self.sources[file] = text
         self.total += len(text)
         try:
-            mod, syntax = parse_recovering(text, file)
+            mod, syntax = parse_cached(text, file)
         except ShadergenError as e:          # refused before parsing (size, NUL, depth)
             self.diags.extend(e.diagnostics)
             return

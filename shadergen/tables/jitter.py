@@ -36,7 +36,7 @@ def _poisson(n: int) -> tuple[np.ndarray, float]:
     strikes out, in one array operation, every later dart within d of it, so a round costs
     one operation per kept dart, not one per dart. The stream, the trigonometry (math's, per
     dart) and every comparison are those of the one-dart-at-a-time loop, so the table is
-    the same to the bit (tests/test_incremental.py checks it against that loop)."""
+    the same to the bit (tests/test_speedups.py checks it against that loop)."""
     rng = np.random.default_rng(7919 + n)
     d = 0.8 * min(poisson_bound(n), 2.0)
     darts = 4000
