@@ -107,12 +107,22 @@ def compare(candidate: np.ndarray, reference: np.ndarray, tolerance: float,
 
 def compare_pair(a: np.ndarray, b: np.ndarray, tolerance: float, channels: int = 4) -> Metrics:
     """Two backends against each other: `compare(a, b)`, except that a NaN/Inf on either
-    side where the other is finite counts (the backends disagree about it)."""
+    side where the other is finite counts (the backends disagree about it). The way back
+    needs only those counts and the pixels over tolerance, not a second full compare (its
+    percentiles and ULP arrays cost as much as the first)."""
     m = compare(a, b, tolerance, channels)
-    back = compare(b, a, tolerance, channels)
-    m.nan += back.nan
-    m.inf += back.inf
-    m.nonfinite += back.nonfinite
-    both_ways = np.maximum(abs_diff(a, b, channels), abs_diff(b, a, channels))
-    m.over = float(np.mean(both_ways > tolerance)) if both_ways.size else 0.0
+    x = np.asarray(a, np.float64)[..., :channels]
+    y = np.asarray(b, np.float64)[..., :channels]
+    if x.size == 0:
+        return m
+    xf, yf = np.isfinite(x), np.isfinite(y)
+    nan, inf = int(np.count_nonzero(xf & np.isnan(y))), int(np.count_nonzero(xf & np.isinf(y)))
+    m.nan += nan
+    m.inf += inf
+    m.nonfinite += nan + inf
+    # max(abs_diff(a, b), abs_diff(b, a)): |a - b| where both are finite, inf where one is
+    both_ways = np.where(xf & yf, np.abs(np.where(xf & yf, x - y, 0.0)),
+                         np.where(xf != yf, np.inf, 0.0))
+    both_ways = both_ways.max(axis=-1) if both_ways.ndim == 3 else both_ways
+    m.over = float(np.mean(both_ways > tolerance))
     return m

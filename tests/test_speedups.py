@@ -23,3 +23,29 @@ def test_poisson_tables_are_those_of_the_one_dart_at_a_time_loop(n):
     fast, d = jitter._poisson.__wrapped__(n)
     slow, d_slow = jitter._poisson_one_dart_at_a_time(n)
     assert np.array_equal(fast, slow) and d == d_slow
+
+
+def _compare_pair_both_ways(a, b, tolerance, channels=4):
+    """compare_pair as it was: a full compare each way."""
+    from shadergen.metrics import abs_diff, compare
+    m = compare(a, b, tolerance, channels)
+    back = compare(b, a, tolerance, channels)
+    m.nan += back.nan
+    m.inf += back.inf
+    m.nonfinite += back.nonfinite
+    both = np.maximum(abs_diff(a, b, channels), abs_diff(b, a, channels))
+    m.over = float(np.mean(both > tolerance)) if both.size else 0.0
+    return m
+
+
+@pytest.mark.parametrize("seed", range(6))
+@pytest.mark.parametrize("channels", [1, 3, 4])
+def test_compare_pair_is_the_two_way_compare(seed, channels):
+    from shadergen.metrics import compare_pair
+    rng = np.random.default_rng(seed)
+    a = rng.normal(size=(9, 7, 4)).astype(np.float32)
+    b = (a + rng.normal(scale=1e-4, size=a.shape)).astype(np.float32)
+    for arr, k in ((a, 5), (b, 7), (a, 3)):     # NaN/Inf on either side, and on both
+        flat = arr.reshape(-1)
+        flat[rng.choice(flat.size, k, replace=False)] = rng.choice([np.nan, np.inf, -np.inf], k)
+    assert compare_pair(a, b, 2e-4, channels) == _compare_pair_both_ways(a, b, 2e-4, channels)

@@ -1,0 +1,254 @@
+"""How fast `shadergen build` is, beside MaterialX's GLSL generator (issue #14), in one run:
+
+- cold process: a fresh process generating the showcase (shadergen: a fresh build cache, so
+  nothing is reused; also with the compile caches warm, every program still rendered) and
+  MaterialX generating standard_surface in GLSL; output lines per second and their ratio;
+- warm generation per 1,000 output lines, in one process, for both;
+- interpreter start-up, a no-op rebuild of the showcase, and one changed material among
+  1,000 (a library of imported files, and one file);
+- 1,000 and 10,000 materials: build time and peak memory (RSS of the process);
+- -j 1 against -j 2 on 1,000 materials (and that the packs are byte-identical).
+
+    python benchmarks/bench_build.py [--runs 5] [--quick]
+
+--quick skips the 10,000-material build. MaterialX is an optional dependency of the
+benchmark only (`pip install 'shadergen[bench]'`, MaterialX 1.39.5 from PyPI); without it
+the MaterialX rows say so. Every figure is the median of --runs runs (the 1,000/10,000
+builds: of --big-runs), wall seconds; cpu seconds (user + system of the child) beside where
+the machine is shared, as wall then includes waiting for a core.
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+SHOWCASE = ROOT / "examples" / "showcase.sg"
+SHADERGEN = [sys.executable, "-c", "from shadergen.quick import main; main()"]
+
+MATERIALX_COLD = r"""
+import sys, time
+import MaterialX as mx
+from MaterialX import PyMaterialXGenShader as mxs, PyMaterialXGenGlsl as mxg
+search = mx.getDefaultDataSearchPath()
+lib = mx.createDocument()
+mx.loadLibraries(mx.getDefaultDataLibraryFolders(), search, lib)
+doc = mx.createDocument()
+doc.importLibrary(lib)
+node = doc.addNode("standard_surface", "SR_default", "surfaceshader")
+doc.addMaterialNode("M_default", node)
+gen = mxg.GlslShaderGenerator.create()
+def generate():
+    ctx = mxs.GenContext(gen)
+    ctx.registerSourceCodeSearchPath(search)
+    shader = gen.generate("SR_default", node, ctx)
+    return sum(shader.getSourceCode(s).count("\n") for s in (mxs.VERTEX_STAGE, mxs.PIXEL_STAGE))
+lines = generate()
+if len(sys.argv) > 1:                     # warm: n more generations in this process
+    t = time.perf_counter()
+    for _ in range(int(sys.argv[1])):
+        generate()
+    print(lines, (time.perf_counter() - t) / int(sys.argv[1]))
+else:
+    print(lines)
+"""
+
+
+def run(cmd, env=None, cwd=None) -> tuple[float, float, float, str]:
+    """(wall s, cpu s, peak RSS MiB, stdout) of one child process (os.wait4's own figures
+    for that child)."""
+    with tempfile.TemporaryFile("w+") as out, tempfile.TemporaryFile("w+") as err:
+        t = time.perf_counter()
+        p = subprocess.Popen(cmd, env=env, cwd=cwd, stdout=out, stderr=err, text=True)
+        _, status, ru = os.wait4(p.pid, 0)
+        wall = time.perf_counter() - t
+        p.returncode = os.waitstatus_to_exitcode(status)
+        out.seek(0), err.seek(0)
+        if p.returncode != 0:
+            raise SystemExit(f"{' '.join(map(str, cmd))} failed ({p.returncode}):\n"
+                             f"{err.read()[-2000:]}")
+        return wall, ru.ru_utime + ru.ru_stime, ru.ru_maxrss / 1024, out.read()
+
+
+def median(xs) -> float:
+    return statistics.median(xs)
+
+
+def env_with(cache: Path) -> dict:
+    env = dict(os.environ, SHADERGEN_CACHE_DIR=str(cache))
+    env.pop("PYTHONDONTWRITEBYTECODE", None)     # a normal install has .pyc files
+    return env
+
+
+def pack_lines(folder: Path) -> int:
+    return sum(p.read_text().count("\n") for p in folder.rglob("*")
+               if p.is_file() and p.name != "manifest.json")
+
+
+def materialx_available() -> str | None:
+    try:
+        import MaterialX
+        return MaterialX.getVersionString()
+    except ImportError:
+        return None
+
+
+def row(name: str, value: str, note: str = "") -> None:
+    print(f"| {name} | {value} | {note} |")
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--runs", type=int, default=5)
+    ap.add_argument("--big-runs", type=int, default=1)
+    ap.add_argument("--quick", action="store_true", help="skip the 10,000-material build")
+    args = ap.parse_args()
+    from shadergen.synthetic import many_material_files, many_materials
+    work = Path(tempfile.mkdtemp(prefix="bench-build-"))
+    n = args.runs
+    print(f"bench_build: {os.cpu_count()} cores, python {sys.version.split()[0]}, "
+          f"median of {n} runs (wall s; cpu s of the process)\n")
+    print("| figure | value | notes |\n|---|---|---|")
+
+    # interpreter start-up: the floor of every process figure below
+    py = [run([sys.executable, "-c", "pass"]) for _ in range(n)]
+    row("python -c pass", f"{median(r[0] for r in py):.3f} s", f"cpu {median(r[1] for r in py):.3f} s")
+
+    # cold process, showcase
+    cold, warmcaches = [], []
+    for i in range(n):
+        cold.append(run(SHADERGEN + ["build", str(SHOWCASE), "-o", str(work / f"c{i}"), "-q"],
+                        env_with(work / f"cache-cold-{i}")))
+        warmcaches.append(run(SHADERGEN + ["build", str(SHOWCASE), "-o",
+                                           str(work / f"w{i}"), "-q"], env_with(work / "cache")))
+    lines = pack_lines(work / "c0")
+    sg_cold = median(r[0] for r in cold)
+    sg_warmcache = median(r[0] for r in warmcaches)
+    row("shadergen cold process, showcase", f"{sg_cold:.3f} s",
+        f"{lines} lines, {lines / sg_cold:,.0f} lines/s; no build cache at all")
+    row("shadergen cold process, compile caches warm", f"{sg_warmcache:.3f} s",
+        f"every program rendered; {lines / sg_warmcache:,.0f} lines/s")
+
+    mx_version = materialx_available()
+    mx_cold = mx_lines = mx_warm = None
+    if mx_version:
+        rs = [run([sys.executable, "-c", MATERIALX_COLD]) for _ in range(n)]
+        mx_cold, mx_lines = median(r[0] for r in rs), int(rs[0][3].split()[0])
+        row(f"MaterialX {mx_version} cold process, standard_surface GLSL", f"{mx_cold:.3f} s",
+            f"{mx_lines} lines, {mx_lines / mx_cold:,.0f} lines/s")
+        row("cold lines/s, shadergen / MaterialX",
+            f"{(lines / sg_cold) / (mx_lines / mx_cold):.2f}x",
+            f"compile caches warm: {(lines / sg_warmcache) / (mx_lines / mx_cold):.2f}x")
+    else:
+        row("MaterialX", "not installed", "pip install 'shadergen[bench]' (materialx==1.39.5)")
+
+    # warm generation, in one process
+    sg_warm = warm_shadergen() * 1000              # seconds per 1,000 lines
+    row("shadergen warm generation per 1,000 lines", f"{sg_warm * 1000:.2f} ms",
+        "showcase, every variant rendered again in one process")
+    if mx_version:
+        out = run([sys.executable, "-c", MATERIALX_COLD, "20"])[3].split()
+        mx_warm = float(out[1]) / int(out[0]) * 1000
+        row("MaterialX warm generation per 1,000 lines", f"{mx_warm * 1000:.2f} ms",
+            "standard_surface, 20 generations in one process")
+        row("warm per line, shadergen / MaterialX time", f"{sg_warm / mx_warm:.2f}x",
+            "below 1: shadergen faster")
+
+    # no-op rebuild
+    env = env_with(work / "cache")
+    build = SHADERGEN + ["build", str(SHOWCASE), "-o", str(work / "noop"), "-q"]
+    run(build, env)
+    os.utime(work / "noop" / "manifest.json")
+    time.sleep(0.2)                       # past the racy window of the first build
+    run(build, env)
+    noop = [run(build, env) for _ in range(n)]
+    row("no-op rebuild, showcase", f"{median(r[0] for r in noop):.3f} s",
+        f"cpu {median(r[1] for r in noop):.3f} s; subtract python -c pass for the build's own")
+
+    # one changed material among 1,000
+    lib = work / "lib1k"
+    scene = many_material_files(lib, 1000)
+    run(SHADERGEN + ["build", str(scene), "-o", str(work / "lib-pack"), "-q"], env)
+    one = []
+    for i in range(n):
+        many_material_files(lib, 1000, bump=100 + i)
+        one.append(run(SHADERGEN + ["build", str(scene), "-o", str(work / "lib-pack"), "-q"],
+                       env))
+    row("one material changed among 1,000 (200 imported files)",
+        f"{median(r[0] for r in one):.3f} s", f"cpu {median(r[1] for r in one):.3f} s")
+    single = work / "single.sg"
+    single.write_text(many_materials(1000))
+    run(SHADERGEN + ["build", str(single), "-o", str(work / "single-pack"), "-q"], env)
+    one = []
+    for i in range(n):
+        single.write_text(many_materials(1000, bump=100 + i))
+        one.append(run(SHADERGEN + ["build", str(single), "-o", str(work / "single-pack"),
+                                    "-q"], env))
+    row("one material changed among 1,000 (one 150 kB file)",
+        f"{median(r[0] for r in one):.3f} s", f"cpu {median(r[1] for r in one):.3f} s; "
+        "the whole file is parsed again")
+
+    # -j 1 vs -j 2, 1,000 materials, nothing cached but the compile caches
+    js = {}
+    for j in (1, 2):
+        rs = [run(SHADERGEN + ["build", str(single), "-o", str(work / f"j{j}-{i}"), "-q",
+                               "-j", str(j)], env_with(work / f"cache-j{j}-{i}"))
+              for i in range(args.big_runs)]
+        js[j] = rs
+    same = dir_bytes(work / "j1-0") == dir_bytes(work / "j2-0")
+    row("1,000 materials, -j 1", f"{median(r[0] for r in js[1]):.3f} s",
+        f"cpu {median(r[1] for r in js[1]):.3f} s")
+    row("1,000 materials, -j 2", f"{median(r[0] for r in js[2]):.3f} s",
+        f"{median(r[0] for r in js[1]) / median(r[0] for r in js[2]):.2f}x of -j 1; "
+        f"packs byte-identical: {same}")
+
+    # 1,000 and 10,000 materials: build time and peak memory (a fresh cache: all rendered)
+    for count in ((1000,) if args.quick else (1000, 10000)):
+        f = work / f"m{count}.sg"
+        f.write_text(many_materials(count))
+        rs = [run(SHADERGEN + ["build", str(f), "-o", str(work / f"big{count}-{i}"), "-q"],
+                  env_with(work / f"cache-big{count}-{i}")) for i in range(args.big_runs)]
+        variants = count * 3
+        row(f"{count:,} materials build ({variants:,} variants, "
+            f"{pack_lines(work / f'big{count}-0'):,} lines)",
+            f"{median(r[0] for r in rs):.2f} s",
+            f"peak RSS {max(r[2] for r in rs):.0f} MiB")
+        rebuild = run(SHADERGEN + ["build", str(f), "-o", str(work / f"big{count}-0"), "-q"],
+                      env_with(work / f"cache-big{count}-0"))
+        row(f"{count:,} materials no-op rebuild", f"{rebuild[0]:.3f} s", "")
+    if args.quick:
+        row("10,000 materials", "skipped", "--quick")
+    import shutil
+    shutil.rmtree(work, ignore_errors=True)
+    return 0
+
+
+def dir_bytes(folder: Path) -> dict[str, bytes]:
+    return {p.relative_to(folder).as_posix(): p.read_bytes()
+            for p in sorted(folder.rglob("*")) if p.is_file()}
+
+
+def warm_shadergen(rounds: int = 3) -> float:
+    """Seconds per output line, rendering the showcase's variants again in a warm process."""
+    from shadergen.dsl import check_file
+    from shadergen.plan import make_plan
+    from shadergen.render import render_variant
+    plan = make_plan(check_file(str(SHOWCASE)).scene(None))
+    lines = sum(render_variant(v).count("\n") for v in plan.variants)   # warms everything
+    times = []
+    for _ in range(rounds):
+        t = time.perf_counter()
+        for v in plan.variants:
+            render_variant(v)
+        times.append(time.perf_counter() - t)
+    return median(times) / lines
+
+
+if __name__ == "__main__":
+    sys.exit(main())
