@@ -401,10 +401,13 @@ class _Progress:
 @click.option("--frame", "whole_frame", is_flag=True,
               help="Run the scene's frame graph chained (every pass on what the passes before "
                    "it stored) against the chained float64 reference (docs/pack.md).")
+@click.option("--changed-only", is_flag=True,
+              help="Skip the cases whose sources, inputs and settings are those of an earlier "
+                   "passing run, and say how many (docs/performance.md).")
 @_guard
 def validate(source, scene, backends, materials, techniques_, size, defines, seed, as_json,
              report_dir, device_specs, progress, require_backends, allow_outside_imports,
-             markdown, jobs, whole_frame):
+             markdown, jobs, whole_frame, changed_only):
     """Run every backend on identical inputs and diff against the float64 reference.
 
     SOURCE is a .sg file (built in memory) or a pack folder / manifest.json (validates the
@@ -448,15 +451,33 @@ def validate(source, scene, backends, materials, techniques_, size, defines, see
     if whole_frame:
         return _validate_frame(pack, _size(size), only, seed, devices, as_json, markdown,
                                require_backends, report_dir)
+    size_ = _size(size) or tuple(pack.resolution)
+    keys = {}
+    if changed_only:
+        from .validcache import split_unchanged
+        pack.entries, unchanged, keys = split_unchanged(pack, size_, only, seed, devices)
+        if unchanged:
+            click.echo(f"--changed-only: {unchanged} case(s) unchanged since a passing run, "
+                       f"not run again", err=True)
+        if not pack.entries:
+            if as_json:
+                click.echo(json.dumps({"scene": pack.scene, "ok": True, "cases": [],
+                                       "unchanged": unchanged}, indent=2))
+            else:
+                click.echo(f"validation passed: scene {pack.scene}, nothing changed since "
+                           f"the last passing run")
+            return
     cases = count_cases(pack, only)
     bar = _Progress(cases, progress)
     try:
-        size_ = _size(size) or tuple(pack.resolution)
         report = validate_pack(pack, size_, only, seed, progress=bar, devices=devices,
                                jobs=jobs or default_jobs(size_, cases),
                                keep_images=report_dir is not None)
     finally:
         bar.close()
+    if changed_only:              # every passing case, even in a run that fails elsewhere
+        from .validcache import record_passed
+        record_passed(report, keys)
     if report_dir:
         from .report import write_report
         page = write_report(report, report_dir)
@@ -479,6 +500,7 @@ def validate(source, scene, backends, materials, techniques_, size, defines, see
     if report.ran == 0:
         click.echo("error: no backend could run; nothing was validated", err=True)
         sys.exit(ExitCode.MISSING_BACKEND)
+
     if not (as_json or markdown):
         skipped = f", {', '.join(sorted(report.skipped))} SKIPPED" if report.skipped else ""
         click.echo(f"validation passed: scene {report.scene}, {report.size[0]}x{report.size[1]}, "
