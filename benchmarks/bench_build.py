@@ -7,7 +7,10 @@
 - interpreter start-up, a no-op rebuild of the showcase, and one changed material among
   1,000 (a library of imported files, and one file);
 - 1,000 and 10,000 materials: build time and peak memory (RSS of the process);
-- -j 1 against -j 2 on 1,000 materials (and that the packs are byte-identical).
+- -j 1 against -j 2 on 1,000 materials (and that the packs are byte-identical);
+- prelude pruning (shadergen/prune.py): the showcase's generated lines, and the time
+  glslangValidator takes over its GLSL programs and PoCL over its OpenCL programs (its
+  kernel cache off), with the preludes whole and pruned.
 
     python benchmarks/bench_build.py [--runs 5] [--quick]
 
@@ -224,9 +227,69 @@ def main() -> int:
         row(f"{count:,} materials no-op rebuild", f"{rebuild[0]:.3f} s", "")
     if args.quick:
         row("10,000 materials", "skipped", "--quick")
+    prune_figures(work, n)
     import shutil
     shutil.rmtree(work, ignore_errors=True)
     return 0
+
+
+PRUNE_SWITCH = r"""
+import sys
+from shadergen.dsl import check_file
+from shadergen.pack import build_pack, write_pack
+from shadergen.plan import make_plan
+from shadergen.target import targets
+for t in targets().values():
+    if sys.argv[2] == "whole":
+        t.options.pop("prune_prelude", None)
+write_pack(build_pack(make_plan(check_file(sys.argv[1]).scene(None))), sys.argv[3])
+"""
+
+POCL_BUILD = r"""
+import sys, time
+from pathlib import Path
+import pyopencl as cl
+from shadergen.runners import get_runner
+runner = get_runner("opencl")
+total = 0.0
+for f in sorted(Path(sys.argv[1]).rglob("*.cl")):
+    t = time.perf_counter()
+    cl.Program(runner.ctx, f.read_text()).build(options=["-cl-std=CL1.2"])
+    total += time.perf_counter() - t
+print(total)
+"""
+
+
+def prune_figures(work: Path, n: int) -> None:
+    """Lines and compile times of the showcase pack, preludes whole and pruned."""
+    import shutil
+    glslang = shutil.which("glslangValidator")
+    for form in ("whole", "pruned"):
+        pack = work / f"prune-{form}"
+        run([sys.executable, "-c", PRUNE_SWITCH, str(SHOWCASE), form, str(pack)],
+            env_with(work / "cache"))
+        glsl = sorted(p for p in pack.rglob("*") if p.suffix in (".frag", ".comp"))
+        note = f"{len(glsl)} GLSL, {len(list(pack.rglob('*.cl')))} OpenCL programs"
+        row(f"showcase lines, preludes {form}", f"{pack_lines(pack):,}", note)
+        if glslang:
+            times = []
+            for _ in range(max(1, n // 2)):
+                t = time.perf_counter()
+                for f in glsl:
+                    subprocess.run([glslang, str(f)], capture_output=True, check=False)
+                times.append(time.perf_counter() - t)
+            row(f"glslangValidator over them, preludes {form}", f"{median(times):.2f} s",
+                "one process per program")
+        else:
+            row("glslangValidator", "not installed", "")
+        env = dict(env_with(work / "cache"), POCL_KERNEL_CACHE="0")
+        try:
+            rs = [float(run([sys.executable, "-c", POCL_BUILD, str(pack)], env)[3])
+                  for _ in range(max(1, n // 2))]
+            row(f"PoCL program builds, preludes {form}", f"{median(rs):.2f} s",
+                "POCL_KERNEL_CACHE=0, one process")
+        except SystemExit as e:
+            row("PoCL", "unavailable", str(e).splitlines()[0][:80])
 
 
 def dir_bytes(folder: Path) -> dict[str, bytes]:

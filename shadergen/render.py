@@ -151,9 +151,14 @@ def render_source(t: Target, body: str, entry: str, *, textures=(), uniforms=(),
     an entry template that reads it uses it)."""
     env, stage = _env(), stage or t.stage
     prelude = env.get_template(_rel(t.prelude_path)).render(stage=stage)
+    marker = "\x00sg-prelude\x00"         # where the prelude goes, once the rest is known
     src = env.get_template(_rel(t.entry_path_for(stage))).render(
-        header=header, prelude=prelude, body=t.rename_calls(body.rstrip("\n")), entry=entry,
+        header=header, prelude=marker, body=t.rename_calls(body.rstrip("\n")), entry=entry,
         functions=t.rename_calls(functions.strip("\n")), textures=list(textures),
         uniforms=[{"name": n, "decl_type": t.types[ty]} for n, ty in uniforms],
         outputs=list(outputs), extras=list(extras))
+    if t.options.get("prune_prelude"):
+        from .prune import prune
+        prelude = prune(prelude, src.replace(marker, ""))
+    src = src.replace(marker, prelude)
     return t.finish(src)
