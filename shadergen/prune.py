@@ -16,6 +16,7 @@ target's prelude is a library its host code calls, so it is whole).
 """
 from __future__ import annotations
 
+import functools
 import re
 from dataclasses import dataclass, field
 
@@ -108,19 +109,33 @@ def entries(prelude: str) -> list[Entry]:
     return out
 
 
+@functools.lru_cache(maxsize=64)
+def _graph(prelude: str):
+    """The prelude's entries, each one's references, where each name is defined, and what
+    is always kept (a few preludes, rendered once per target and stage: computed once)."""
+    parts = entries(prelude)
+    refs = [frozenset(e.refs()) for e in parts]
+    defines: dict[str, tuple[int, ...]] = {}
+    for k, e in enumerate(parts):
+        for n in e.names:
+            defines[n] = defines.get(n, ()) + (k,)
+    return parts, refs, defines, frozenset(k for k, e in enumerate(parts) if not e.names)
+
+
 def prune(prelude: str, program: str) -> str:
     """The prelude less every entry that nothing in `program` (the rest of the source)
     uses, directly or through the entries it keeps."""
-    parts = entries(prelude)
-    defines: dict[str, list[int]] = {}
-    for k, e in enumerate(parts):
-        for n in e.names:
-            defines.setdefault(n, []).append(k)
-    keep = {k for k, e in enumerate(parts) if not e.names}
-    todo = list(identifiers(program)) + [r for k in keep for r in parts[k].refs()]
+    parts, refs, defines, always = _graph(prelude)
+    keep, seen = set(always), set()
+    todo = [n for n in identifiers(program) if n in defines]
+    todo += [r for k in always for r in refs[k]]
     while todo:
-        for k in defines.pop(todo.pop(), ()):
+        name = todo.pop()
+        if name in seen:
+            continue
+        seen.add(name)
+        for k in defines.get(name, ()):
             if k not in keep:
                 keep.add(k)
-                todo.extend(parts[k].refs())
+                todo.extend(refs[k])
     return "\n".join(line for k, e in enumerate(parts) if k in keep for line in e.lines)

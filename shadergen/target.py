@@ -62,6 +62,21 @@ def format_float(x: float) -> str:
     return s if not s.endswith(".") else s + "0"
 
 
+# Looked up for every variant of every build (the manifest's interface and support files):
+# once a process. Target folders do not change under a running build.
+@functools.lru_cache(maxsize=4096)
+def _lookup(lineage: tuple[Path, ...], folder: Path, name: str) -> Path:
+    for f in lineage:
+        if (f / name).is_file():
+            return f / name
+    return folder / name
+
+
+@functools.lru_cache(maxsize=64)
+def _text(path: Path) -> str:
+    return path.read_text(encoding="utf-8")
+
+
 @dataclass(frozen=True)
 class Target:
     name: str
@@ -84,10 +99,7 @@ class Target:
     def file(self, name: str) -> Path:
         """`name` from this target's folder, else from the nearest ancestor's folder that holds
         it (a derived target holds only the files that differ); this folder's path if none."""
-        for folder in self.lineage:
-            if (folder / name).is_file():
-                return folder / name
-        return self.folder / name
+        return _lookup(self.lineage, self.folder, name)
 
     def module(self, name: str) -> str | None:
         """The import name of the Python file `name`.py this target uses (its own or the
@@ -100,7 +112,7 @@ class Target:
         """(path in the pack, source) of the full-screen vertex program its fragment passes
         are drawn with (target.toml [vertex]), or None for a target without one."""
         v = self.options.get("vertex")
-        return (v["pack"], self.file(v["file"]).read_text(encoding="utf-8")) if v else None
+        return (v["pack"], _text(self.file(v["file"]))) if v else None
 
     @property
     def prelude_path(self) -> Path:
