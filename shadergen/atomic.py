@@ -155,7 +155,7 @@ def scan(folder: Path) -> dict[str, Identity] | None:
     return out
 
 
-def _read(path: Path) -> tuple[bytes, Identity] | None:
+def read_with_identity(path: Path) -> tuple[bytes, Identity] | None:
     """A regular file's bytes and identity (never blocking on a FIFO put in its place)."""
     try:
         fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
@@ -175,7 +175,7 @@ def _unchanged(dest: Path, files: Mapping[str, object], now: dict[str, Identity]
             if spec.ident != now[rel]:
                 return False
         else:
-            got = _read(dest / rel)
+            got = read_with_identity(dest / rel)
             if got is None or got[0] != spec or got[1] != now[rel]:
                 return False
     return True
@@ -346,7 +346,7 @@ def write_folder(dest: str | Path, files: Mapping[str, bytes | Reuse],
             if isinstance(spec, Reuse):
                 want, make = spec.ident, spec.make
             else:
-                got = _read(dest / rel) if rel in now else None
+                got = read_with_identity(dest / rel) if rel in now else None
                 want = got[1] if got is not None and got[0] == spec else None
                 make = (lambda b=spec: b)
             if _link_or_write(dest / rel, tmp / rel, want, make, 0o666 & ~umask):

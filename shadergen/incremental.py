@@ -7,7 +7,8 @@ from __future__ import annotations
 import multiprocessing as mp
 from pathlib import Path
 
-from .atomic import Identity, Reuse, Written
+from . import binaries
+from .atomic import Identity, Reuse, Written, read_with_identity
 from .buildcache import Record, generator_fingerprint, variant_key
 from .pack import PackEntry, build_pack, write_pack_files
 from .plan import Plan, Variant
@@ -15,10 +16,15 @@ from .plan import Plan, Variant
 
 class ReusedEntry(PackEntry):
     """An unchanged variant: its sha256 from the record; its source rendered only if someone
-    asks for it, or if the file it reuses turns out to be gone or changed."""
+    asks for it, or if the file it reuses turns out to be gone or changed. A compiled form
+    (target.toml [binary]) is reused the same way: its bytes are those of the file the last
+    build wrote, while that file is still the inode recorded."""
 
-    def __init__(self, variant: Variant, sha256: str, ident: Identity):
+    def __init__(self, variant: Variant, sha256: str, ident: Identity, folder: Path,
+                 binary_ident: Identity | None):
         self.variant, self._sha256, self._ident, self._source = variant, sha256, ident, None
+        self.shipped_binary, self._compiled = None, None
+        self._folder, self._binary_ident = folder, binary_ident
 
     @property
     def sha256(self) -> str:
@@ -34,11 +40,25 @@ class ReusedEntry(PackEntry):
     def file_spec(self) -> Reuse:
         return Reuse(self._ident, lambda: self.source.encode())
 
+    def compiled(self) -> bytes | None:
+        if self._compiled is None and binaries.declared(self.variant.target) and \
+                self._binary_ident is not None:
+            got = read_with_identity(self._folder / binaries.file_for(self.variant))
+            if got is not None and got[1] == self._binary_ident:
+                self._compiled = got[0]
+        return super().compiled()
+
+    def binary_spec(self) -> bytes | Reuse:
+        if self._binary_ident is None:
+            return super().binary_spec()
+        return Reuse(self._binary_ident, super().binary_spec)
+
 
 def write_plan(plan: Plan, dest: Path, depfile: Path | None = None, jobs: int = 1) -> Written:
     """Render what changed since the last build of dest (in `jobs` processes) and write the
     pack (pack.write_pack_files: only changed files are written, a no-op touches nothing)."""
     record, keys, fingerprint = Record(Path(dest)), {}, generator_fingerprint()
+    record_folder = Path(dest).resolve()
     vkeys = [variant_key(v, fingerprint) for v in plan.variants]
     hits = [record.reusable(k, v.file) for k, v in zip(vkeys, plan.variants)]
     todo = [v for v, hit in zip(plan.variants, hits) if hit is None]
@@ -46,7 +66,13 @@ def write_plan(plan: Plan, dest: Path, depfile: Path | None = None, jobs: int = 
 
     def entry(v: Variant) -> PackEntry:
         i = next(at)
-        e = ReusedEntry(v, *hits[i]) if hits[i] else PackEntry(v, next(sources))
+        if hits[i]:
+            bfile = binaries.file_for(v)
+            bident = record.files.get(bfile) if bfile else None
+            e = ReusedEntry(v, *hits[i], record_folder,
+                            tuple(bident) if isinstance(bident, list) else None)
+        else:
+            e = PackEntry(v, next(sources))
         keys[vkeys[i]] = (v.file, e.sha256)
         return e
     pack = build_pack(plan, entry)
