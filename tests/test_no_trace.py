@@ -28,7 +28,8 @@ def pack(tmp_path: Path, scene: Path | str, name: str, *extra) -> str:
     out = tmp_path / name
     r = CliRunner().invoke(main, ["build", str(scene), "-o", str(out), "-q", *extra])
     assert r.exit_code == 0, r.output
-    return "\n".join(p.read_text() for p in sorted(out.rglob("*")) if p.is_file())
+    return "\n".join(p.read_bytes().decode("utf-8", "ignore")   # SPIR-V too
+                     for p in sorted(out.rglob("*")) if p.is_file())
 
 
 def test_an_unused_technique(tmp_path):
