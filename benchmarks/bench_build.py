@@ -90,8 +90,9 @@ def env_with(cache: Path) -> dict:
 
 
 def pack_lines(folder: Path) -> int:
+    """Lines of the generated sources (not the manifest, not compiled SPIR-V)."""
     return sum(p.read_text().count("\n") for p in folder.rglob("*")
-               if p.is_file() and p.name != "manifest.json")
+               if p.is_file() and p.name != "manifest.json" and p.suffix != ".spv")
 
 
 def materialx_available() -> str | None:
@@ -268,7 +269,8 @@ def prune_figures(work: Path, n: int) -> None:
         pack = work / f"prune-{form}"
         run([sys.executable, "-c", PRUNE_SWITCH, str(SHOWCASE), form, str(pack)],
             env_with(work / "cache"))
-        glsl = sorted(p for p in pack.rglob("*") if p.suffix in (".frag", ".comp"))
+        glsl = sorted(p for p in pack.rglob("*") if p.suffix in (".frag", ".comp") and
+                      ".vk." not in p.name)      # Vulkan GLSL is compiled by the build itself
         note = f"{len(glsl)} GLSL, {len(list(pack.rglob('*.cl')))} OpenCL programs"
         row(f"showcase lines, preludes {form}", f"{pack_lines(pack):,}", note)
         if glslang:
