@@ -199,8 +199,8 @@ def validate_file(path: str | Path, scene: str | None = None, backends: list[str
     from .overrides import apply_defines
     from .plan import select
     from .resources import add_technique_roots
-    check_file, validate_pack = _lazy('check_file', 'validate_pack')
     add_technique_roots(include)
+    check_file, validate_pack = _lazy('check_file', 'validate_pack')
     prog = check_file(path)
     pack = build_pack(make_plan(apply_defines(prog.scene(scene), defines)))
     if frame:
