@@ -19,7 +19,8 @@ The folder protocol (`write_folder`, used by every pack build; docs/performance.
    uses `RENAME_NOREPLACE`, and falls back to an exchange if a concurrent build got there
    first, so two builds never fail with "Directory not empty": the last swap wins, and each
    build deletes only the folder it swapped out.
-5. What was swapped out is deleted; a kill before that leaves a stale temporary (step 1).
+5. What was swapped out is deleted (a big folder by a detached process, so the build does
+   not wait on thousands of unlinks); a kill before that leaves a stale temporary (step 1).
 
 Elsewhere (macOS, Windows, or a file system without RENAME_EXCHANGE) step 4 is two renames
 (old folder aside, new one in), so for that instant a reader can find the folder missing; a
@@ -32,13 +33,10 @@ where it did (the file or folder it names is replaced).
 """
 from __future__ import annotations
 
-import ctypes
 import errno
 import os
-import shutil
 import stat
 import sys
-import tempfile
 import time
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
@@ -69,6 +67,7 @@ def write_text(path: str | Path, text: str) -> Path:
         raise PermissionError(13, "the file is read-only", str(path))
     path.parent.mkdir(parents=True, exist_ok=True)
     mode = path.stat().st_mode & 0o7777 if path.exists() else 0o666 & ~_umask()
+    import tempfile
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.")
     try:
         with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as f:
@@ -79,6 +78,35 @@ def write_text(path: str | Path, text: str) -> Path:
         os.unlink(tmp)
         raise
     return path
+
+
+def write_bytes(path: str | Path, data: bytes) -> Path:
+    """Create or replace a file atomically with data (a cache entry: no mode kept)."""
+    import tempfile
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.")
+    try:
+        with os.fdopen(fd, "wb") as f:
+            f.write(data)
+        os.replace(tmp, path)
+    except BaseException:
+        os.unlink(tmp)
+        raise
+    return path
+
+
+def write_if_changed(path: str | Path, text: str) -> bool:
+    """write_text, unless the file already holds exactly text (then nothing is touched:
+    a no-op build leaves every mtime); True when written."""
+    try:
+        p = Path(path)
+        if p.is_file() and p.read_text(encoding="utf-8") == text:
+            return False
+    except (OSError, ValueError):
+        pass
+    write_text(path, text)
+    return True
 
 
 # --- the folder protocol ----------------------------------------------------------------
@@ -130,7 +158,7 @@ def scan(folder: Path) -> dict[str, Identity] | None:
     return out
 
 
-def _read(path: Path) -> tuple[bytes, Identity] | None:
+def read_with_identity(path: Path) -> tuple[bytes, Identity] | None:
     """A regular file's bytes and identity (never blocking on a FIFO put in its place)."""
     try:
         fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
@@ -150,7 +178,7 @@ def _unchanged(dest: Path, files: Mapping[str, object], now: dict[str, Identity]
             if spec.ident != now[rel]:
                 return False
         else:
-            got = _read(dest / rel)
+            got = read_with_identity(dest / rel)
             if got is None or got[0] != spec or got[1] != now[rel]:
                 return False
     return True
@@ -165,6 +193,7 @@ def _renameat2(src: Path, dst: Path, flags: int) -> bool:
     """renameat2(2); False where the platform or the file system has no such call."""
     if not sys.platform.startswith("linux"):
         return False
+    import ctypes
     libc = _libc()
     fn = getattr(libc, "renameat2", None)
     if fn is None:
@@ -182,6 +211,7 @@ _LIBC = None
 
 def _libc():
     global _LIBC
+    import ctypes
     if _LIBC is None:
         _LIBC = ctypes.CDLL(None, use_errno=True)
     return _LIBC
@@ -238,6 +268,7 @@ _GRACE_S = 2.0
 
 def clean_stale(dest: Path) -> list[Path]:
     """Delete the temporaries that dead builds of dest left beside it; returns them."""
+    import shutil
     removed = []
     if fcntl is None:
         return removed
@@ -295,11 +326,13 @@ def write_folder(dest: str | Path, files: Mapping[str, bytes | Reuse],
     dest = Path(dest)
     if dest.is_symlink():            # replace the folder the link names; the link stays
         dest = dest.resolve()
+    import shutil
+    import tempfile
     dest.parent.mkdir(parents=True, exist_ok=True)
     clean_stale(dest)
     now = scan(dest)
     if now is not None and _unchanged(dest, files, now, ignore):
-        return Written(dest, False, [], now)
+        return Written(dest, False, [], {k: v for k, v in now.items() if k not in ignore})
     now = now or {}
     tmp = Path(tempfile.mkdtemp(dir=dest.parent, prefix=f".{dest.name}.tmp-"))
     lock = _lock(tmp)
@@ -316,7 +349,7 @@ def write_folder(dest: str | Path, files: Mapping[str, bytes | Reuse],
             if isinstance(spec, Reuse):
                 want, make = spec.ident, spec.make
             else:
-                got = _read(dest / rel) if rel in now else None
+                got = read_with_identity(dest / rel) if rel in now else None
                 want = got[1] if got is not None and got[0] == spec else None
                 make = (lambda b=spec: b)
             if _link_or_write(dest / rel, tmp / rel, want, make, 0o666 & ~umask):
@@ -329,13 +362,37 @@ def write_folder(dest: str | Path, files: Mapping[str, bytes | Reuse],
     finally:
         if lock is not None:
             os.close(lock)
-    shutil.rmtree(tmp, ignore_errors=True)      # now the folder dest named before
+    _delete(tmp, len(now))                      # now the folder dest named before
     return Written(dest, True, written, identities)
+
+
+# Deleting a folder of this many files or more is left to a detached process: on some file
+# systems it costs seconds (a 1,000-material pack's rmdirs), and nobody waits on it.
+_DELETE_AWAY = 512
+
+
+def _delete(folder: Path, files: int) -> None:
+    """Delete a swapped-out folder; a big one in the background (if that process dies, the
+    folder is a stale temporary that the next build removes: step 1)."""
+    import shutil
+    if files >= _DELETE_AWAY:
+        import subprocess
+        try:
+            subprocess.Popen([sys.executable, "-c", "import shutil, sys; "
+                              "shutil.rmtree(sys.argv[1], ignore_errors=True)", str(folder)],
+                             stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
+                             stderr=subprocess.DEVNULL, start_new_session=True,
+                             close_fds=True)
+            return
+        except OSError:
+            pass
+    shutil.rmtree(folder, ignore_errors=True)
 
 
 def replace_folder(dest: str | Path, fill: Callable[[Path], None]) -> Path:
     """Build a folder with fill(folder) and swap it in for dest by the protocol above (every
     file reused where its bytes are unchanged); on any failure dest is left as it was."""
+    import tempfile
     with tempfile.TemporaryDirectory() as staging:
         fill(Path(staging))
         files = {rel: (Path(staging) / rel).read_bytes()

@@ -227,9 +227,11 @@ def fmt(files, check_only, to_stdout):
 @click.option("-q", "--quiet", is_flag=True, help="Print nothing but errors and warnings.")
 @click.option("--allow-outside-imports", is_flag=True,
               help="Allow `import` of files outside FILE's folder.")
+@click.option("--jobs", "-j", type=click.IntRange(min=1), default=1, show_default=True,
+              help="Processes rendering side by side (the pack is the same byte for byte).")
 @_guard
 def build(file, scene, out_dir, output, only, materials, techniques_, depfile, defines,
-          show_plan, quiet, allow_outside_imports):
+          show_plan, quiet, allow_outside_imports, jobs):
     """Generate the shader pack of a scene: OUT/<scene>/manifest.json + sources.
 
     \b
@@ -246,11 +248,16 @@ def build(file, scene, out_dir, output, only, materials, techniques_, depfile, d
     built = build_scene(file, out_dir, output=output, scene=scene, targets=only,
                         materials=materials, techniques_=techniques_, depfile=depfile,
                         allow_outside_imports=allow_outside_imports, on_plan=show,
-                        defines=defines)
+                        defines=defines, reuse_unchanged=not show_plan, jobs=jobs)
+    s, said = built.summary, ""
     if not quiet:
-        plan = built.plan
-        click.echo(f"wrote {built.folder}/ ({len(plan.variants)} variant(s): "
-                   f"{', '.join(plan.techniques)} x {', '.join(plan.targets)})")
+        said = (f"wrote {built.folder}/ ({s['variants']} variant(s): "
+                f"{', '.join(s['techniques'])} x {', '.join(s['targets'])})\n")
+        click.echo(said, nl=False)
+    from . import quick
+    if quick.ARGV is not None and built.recorded and "request" in built.recorded:
+        from .buildcache import record_command
+        record_command(quick.ARGV, built.recorded["request"], said)
 
 
 def _cell(x: float) -> str:
@@ -433,10 +440,13 @@ class _Progress:
               show_default=True, metavar="SECONDS",
               help="Time limit of one backend run (compile included); a run over it is "
                    "stopped and fails (docs/reliability.md).")
+@click.option("--changed-only", is_flag=True,
+              help="Skip the cases whose sources, inputs and settings are those of an earlier "
+                   "passing run, and say how many (docs/performance.md).")
 @_guard
 def validate(source, scene, backends, materials, techniques_, size, defines, seed, as_json,
              report_dir, device_specs, progress, require_backends, allow_outside_imports,
-             markdown, jobs, whole_frame, run_timeout):
+             markdown, jobs, whole_frame, run_timeout, changed_only):
     """Run every backend on identical inputs and diff against the float64 reference.
 
     SOURCE is a .sg file (built in memory) or a pack folder / manifest.json (validates the
@@ -483,15 +493,33 @@ def validate(source, scene, backends, materials, techniques_, size, defines, see
     if whole_frame:
         return _validate_frame(pack, _size(size), only, seed, devices, as_json, markdown,
                                require_backends, report_dir)
+    size_ = _size(size) or tuple(pack.resolution)
+    keys = {}
+    if changed_only:
+        from .validcache import split_unchanged
+        pack.entries, unchanged, keys = split_unchanged(pack, size_, only, seed, devices)
+        if unchanged:
+            click.echo(f"--changed-only: {unchanged} case(s) unchanged since a passing run, "
+                       f"not run again", err=True)
+        if not pack.entries:
+            if as_json:
+                click.echo(json.dumps({"scene": pack.scene, "ok": True, "cases": [],
+                                       "unchanged": unchanged}, indent=2))
+            else:
+                click.echo(f"validation passed: scene {pack.scene}, nothing changed since "
+                           f"the last passing run")
+            return
     cases = count_cases(pack, only)
     bar = _Progress(cases, progress)
     try:
-        size_ = _size(size) or tuple(pack.resolution)
         report = validate_pack(pack, size_, only, seed, progress=bar, devices=devices,
                                jobs=jobs or default_jobs(size_, cases),
                                keep_images=report_dir is not None, isolate=run_timeout)
     finally:
         bar.close()
+    if changed_only:              # every passing case, even in a run that fails elsewhere
+        from .validcache import record_passed
+        record_passed(report, keys)
     if report_dir:
         from .report import write_report
         page = write_report(report, report_dir)
@@ -514,6 +542,7 @@ def validate(source, scene, backends, materials, techniques_, size, defines, see
     if report.ran == 0:
         click.echo("error: no backend could run; nothing was validated", err=True)
         sys.exit(ExitCode.MISSING_BACKEND)
+
     if not (as_json or markdown):
         skipped = f", {', '.join(sorted(report.skipped))} SKIPPED" if report.skipped else ""
         click.echo(f"validation passed: scene {report.scene}, {report.size[0]}x{report.size[1]}, "

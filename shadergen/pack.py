@@ -12,8 +12,8 @@ import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from . import __version__, binaries, ir
-from .atomic import Reuse, Written, write_folder, write_text
+from . import __version__, binaries, ir, jsonfmt
+from .atomic import Reuse, Written, write_folder, write_if_changed
 from .bindings import interface
 from .catalog import techniques
 from .errors import fail
@@ -57,6 +57,12 @@ class PackEntry:
     def file_spec(self) -> bytes | Reuse:
         """What write_pack writes for it (atomic.write_folder's spelling)."""
         return self.source.encode()
+
+    def binary_spec(self) -> bytes | Reuse:
+        """What write_pack writes for its compiled form (see binary; a missing tool or a
+        rejected source is a located error)."""
+        v = self.variant
+        return _built(lambda: self.binary, f"{v.file} for target {v.target.name}", v.span)
 
     @property
     def binary(self) -> bytes | None:
@@ -194,7 +200,7 @@ def _foreign_files(folder: Path, manifest: dict, ignore: frozenset[str]) -> list
 
 
 def manifest_bytes(pack: Pack) -> bytes:
-    return (json.dumps(pack.manifest(), indent=2, sort_keys=True) + "\n").encode()
+    return (jsonfmt.dumps(pack.manifest()) + "\n").encode()
 
 
 def check_replaceable(dest: Path, ignore: frozenset[str] = frozenset()) -> None:
@@ -224,20 +230,19 @@ def write_pack_files(pack: Pack, dest: Path, depfile: Path | None = None) -> Wri
     mtime, and a rebuild that changes nothing writes nothing (a depfile that will be
     written inside the folder afterwards does not count)."""
     dest = Path(dest)
-    check_replaceable(dest, _inside(depfile, dest))
+    check_replaceable(dest, inside(depfile, dest))
     files = {e.variant.file: e.file_spec() for e in pack.entries}
     for e in pack.entries:              # compiled forms (target.toml [binary]: SPIR-V)
         if binaries.declared(e.variant.target):
-            v = e.variant
-            files[binaries.file_for(v)] = _built(lambda e=e: e.binary,
-                                                 f"{v.file} for target {v.target.name}", v.span)
+            files[binaries.file_for(e.variant)] = e.binary_spec()
     files.update((path, text.encode()) for path, text in pack.support.items())
     files.update(_built(pack.support_binaries, "the full-screen vertex program", None))
     files["manifest.json"] = manifest_bytes(pack)
-    return write_folder(dest, files, _inside(depfile, dest))
+    return write_folder(dest, files, inside(depfile, dest))
 
 
-def _inside(path: Path | None, folder: Path) -> frozenset[str]:
+def inside(path: Path | None, folder: Path) -> frozenset[str]:
+    """{path relative to folder} if path lies in folder, else {}."""
     if path is None:
         return frozenset()
     try:
@@ -292,18 +297,18 @@ def check_depfile_path(depfile: Path, deps: list[str]) -> None:
                        code="E-depfile")
 
 
-def write_depfile(depfile: Path, target: str, deps: list[str]) -> None:
-    """Make-style depfile: one rule, sorted and escaped dependencies; written atomically,
-    and not at all when it already holds these bytes (a no-op build touches nothing)."""
-    line = escape_make(target) + ":" + "".join(
-        " \\\n  " + escape_make(d) for d in sorted(set(deps)))
-    try:
-        if Path(depfile).is_file() and \
-                Path(depfile).read_text(encoding="utf-8") == line + "\n":
-            return
-    except (OSError, ValueError):
-        pass
-    write_text(depfile, line + "\n")
+def depfile_text(target: str, deps: list[str]) -> str:
+    """Make-style depfile: one rule, sorted and escaped dependencies."""
+    return escape_make(target) + ":" + "".join(
+        " \\\n  " + escape_make(d) for d in sorted(set(deps))) + "\n"
+
+
+def write_depfile(depfile: Path, target: str, deps: list[str]) -> str:
+    """Write depfile_text atomically, and not at all when the file already holds it (a
+    no-op build touches nothing); returns the text."""
+    text = depfile_text(target, deps)
+    write_if_changed(depfile, text)
+    return text
 
 
 # What the DSL makes of a scene, material or slot name (names are printed and are folders)

@@ -18,7 +18,8 @@ from ..errors import Diagnostic, ExitCode, ShadergenError, Span, fail
 from ..safe_io import NotRegular, TooLarge, read_regular
 from ..target import targets
 from . import ast
-from .parser import MAX_SOURCE_BYTES, MAX_TOKENS, count_tokens, parse_recovering
+from .parsecache import parse_cached
+from .parser import MAX_SOURCE_BYTES, MAX_TOKENS, count_tokens
 from .reserved import name_problem
 from .types import Converter, Type, example, parse_type
 
@@ -398,7 +399,7 @@ class _Loader:
         self.total += len(text)
         self.tokens += count_tokens(text, MAX_TOKENS) if tokens is None else tokens
         try:
-            mod, syntax = parse_recovering(text, file)
+            mod, syntax = parse_cached(text, file)
         except ShadergenError as e:          # refused before parsing (size, NUL, depth)
             self.diags.extend(e.diagnostics)
             return
