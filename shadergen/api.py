@@ -223,7 +223,8 @@ def build_scene(source: str | Path, out_dir: str | Path = "out", *, output=None,
         on_plan(plan, prog)
     dest = Path(output) if output else Path(out_dir) / sc.name
     deps = sorted(set(prog.sources) | {source} |
-                  {str(p) for v in plan.variants for p in template_files(v)})
+                  {str(p) for v in plan.variants for p in template_files(v)} |
+                  ({str(plan.cost_table)} if plan.cost_table else set()))
     if depfile is not None:
         check_depfile_path(Path(depfile), deps)
         for d in deps + [str(dest / "manifest.json")]:

@@ -131,6 +131,9 @@ class Quality:
     values: tuple
     truth: object
     doc: str = ""
+    # why the shipped default is not on the measured Pareto front, where it is not
+    # (docs/bench.md: every default is on the front or says why)
+    why_default: str = ""
 
 
 @dataclass(frozen=True)
@@ -210,7 +213,8 @@ def _load(folder: Path) -> Technique:
         params=params, inputs=inputs, outputs=outputs,
         tolerance=Tolerance(**data["tolerance"]), summary=data.get("summary", ""),
         stage=data.get("stage", ""), requires=tuple(data.get("requires", ())),
-        quality={n: Quality(tuple(q["values"]), q["truth"], q.get("doc", ""))
+        quality={n: Quality(tuple(q["values"]), q["truth"], q.get("doc", ""),
+                         q.get("default_off_front", ""))
                  for n, q in data.get("quality", {}).items()},
         min_size=tuple(data.get("min_size", (1, 1))), repeat=data.get("repeat", 1),
         repeat_scale=data.get("repeat_scale", 1.0),

@@ -548,54 +548,108 @@ def list_(as_json, markdown):
                        f"{'  (may be uniform)' if p.uniform else ''}")
 
 
-@main.command("tune")
-@click.argument("technique")
-@click.option("--knob", help="Parameter to sweep (default: the technique's first [quality] knob).")
-@click.option("--values", help="Comma-separated values (default: the declared ones).")
-@click.option("--truth", type=float, help="The setting the others are measured against.")
-@click.option("--size", default="256x256", show_default=True, help="Image size WIDTHxHEIGHT.")
-@click.option("--target", "--backend", "backends", multiple=True,
-              help="Targets to time (default: every target whose runner can start). "
-                   "--backend is the old spelling.")
-@click.option("--repeat", default=5, show_default=True, type=click.IntRange(1, 1000),
-              help="Timed runs per value (the fastest counts).")
-@click.option("--json", "as_json", is_flag=True, help="Print the result as JSON.")
-@_guard
-def tune_cmd(technique, knob, values, truth, size, backends, repeat, as_json):
-    """Error against time: sweep a quality knob, time each backend, measure what it gives up.
+_bench_options = [
+    click.option("--knob", help="Only this [quality] knob (default: every knob of each technique)."),
+    click.option("--target", "--backend", "backends", multiple=True,
+                 help="Targets to time (repeatable; default: every target whose runner has a "
+                      "pass timer here). --backend is the old spelling."),
+    click.option("--size", help="Image size WIDTHxHEIGHT (default: the scene's resolution, "
+                                "else 128x128)."),
+    click.option("--repeat", default=7, show_default=True, type=click.IntRange(1, 1000),
+                 help="Timed runs per setting after warm-up (the median counts)."),
+    click.option("--json", "as_json", is_flag=True, help="Print the result as JSON."),
+]
 
-    For each value: the run time on each backend, and the error of its output against the
-    float64 reference at the truth setting (plus the reference's own error at that value:
-    what the algorithm gives up, apart from the backend's arithmetic).
+
+def _with(options):
+    def deco(fn):
+        for o in reversed(options):
+            fn = o(fn)
+        return fn
+    return deco
+
+
+@main.command("bench")
+@click.argument("scene_file", metavar="[SCENE]", required=False, type=click.Path())
+@click.option("--scene", help="Scene of SCENE to bench (default: the first).")
+@click.option("--technique", "techniques_", multiple=True,
+              help="Only these techniques (repeatable; without SCENE: at their defaults; "
+                   "neither: every technique).")
+@click.option("--material", "materials", multiple=True,
+              help="Only these materials of SCENE (repeatable).")
+@_with(_bench_options)
+@click.option("--plot", "plot_dir", type=click.Path(file_okay=False),
+              help="Write PNG plots of error against time here (needs the plot extra: "
+                   "matplotlib).")
+@click.option("--markdown", "markdown_file", type=click.Path(dir_okay=False),
+              help="Write the tables (and plots) between <!-- bench --> markers of this file.")
+@click.option("--write-costs", "device_class",
+              help="Merge the measured knob costs into shadergen/costs/CLASS.json (what "
+                   "`auto` knobs are resolved with).")
+@click.option("--allow-outside-imports", is_flag=True,
+              help="Allow `import` of files outside SCENE's folder.")
+@_guard
+def bench_cmd(scene_file, scene, techniques_, materials, knob, backends, size, repeat, as_json,
+              plot_dir, markdown_file, device_class, allow_outside_imports):
+    """Run time against error: each technique's pass alone on every backend, over its
+    quality knobs' settings, with the bandwidth bound and the folded vs uniform build.
+
+    Times are the median after warm-up of the pass alone (CPU drivers: draw + finish minus
+    an empty pass of the same size; GPUs: timer queries / profiling events); errors are
+    max_abs against the float64 reference at the knob's truth; `*` marks the Pareto front
+    (docs/bench.md). Exit 2 for a bad request, 3 if no backend could be timed.
 
     \b
     Example:
-      shadergen tune jitter_disk_blur --size 512x512
-      shadergen tune jitter_alt_blur --knob taps --values 2,4,8 --truth 16 --json
+      shadergen bench --technique jitter_disk_blur --size 256x256
+      shadergen bench examples/showcase.sg --plot out/bench --json
     """
-    from .tune import table, tune
-    def number(x: float):
-        return int(x) if math.isfinite(x) and x.is_integer() else x   # 4.0 -> the int 4
-    vals = None
-    if values:
-        try:
-            vals = [number(float(x)) for x in values.split(",")]
-        except ValueError:
-            raise fail(f"--values {values!r}: expected comma-separated numbers, e.g. 4,8,16")
-    if truth is not None:
-        truth = number(truth)
-    r = tune(technique, knob, vals, truth, _size(size), list(backends) or None, repeat)
+    from .bench import command
+    cases, resolution = command.cases_for(scene_file, scene, techniques_, materials,
+                                          allow_outside_imports)
+    progress = (lambda name: click.echo(f"bench: {name}", err=True)) if not as_json else None
+    r, plots = command.run(cases, _size(size) or resolution or (128, 128),
+                           list(backends) or None, knob, repeat, plot_dir, progress)
+    _bench_report(r, plots, as_json)
+    if device_class:
+        click.echo(f"wrote {command.write_costs(r, device_class)}", err=True)
+    if markdown_file:
+        command.write_markdown(r, Path(markdown_file), plots,
+                               Path(plot_dir) if plot_dir else None,
+                               "shadergen " + " ".join(sys.argv[1:]))
+        click.echo(f"wrote {markdown_file}", err=True)
+
+
+def _bench_report(r, plots, as_json):
+    from .bench import tables
     for name, why in sorted(r.skipped.items()):
         click.echo(f"skipped: {name}: {why}", err=True)
-    if not any(p.seconds for p in r.points):
-        click.echo("error: no backend could run; nothing was timed", err=True)
+    if not r.devices or not any(c.folded for c in r.cases):
+        click.echo("error: no backend could be timed; nothing was measured", err=True)
         sys.exit(ExitCode.MISSING_BACKEND)
     if as_json:
-        click.echo(json.dumps(r.to_json(), indent=2))
-        return
-    click.echo(f"{r.technique}: {r.knob} against truth {r.knob} = {r.truth}, "
-               f"{r.size[0]}x{r.size[1]}, best of {repeat} runs")
-    click.echo(table(r))
+        click.echo(json.dumps(r.to_json() | {"plots": {f"{c}.{k}": v for (c, k), v in
+                                                       plots.items()}}, indent=2))
+    else:
+        click.echo(tables.text(r))
+
+
+@main.command("tune")
+@click.argument("technique")
+@_with(_bench_options)
+@_guard
+def tune_cmd(technique, knob, backends, size, repeat, as_json):
+    """The old name of `bench --technique TECHNIQUE` (one technique at its defaults).
+
+    \b
+    Example:
+      shadergen tune jitter_disk_blur --size 256x256
+    """
+    from .bench import command
+    cases, _ = command.cases_for(None, None, [technique], [])
+    r, plots = command.run(cases, _size(size) or (128, 128), list(backends) or None, knob,
+                           repeat, None, None)
+    _bench_report(r, plots, as_json)
 
 
 @main.command("precision")

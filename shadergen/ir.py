@@ -22,12 +22,25 @@ class ParamValue:
     uniform: bool = False
     span: Span | None = None   # None when the declaration's default was used
     binding: str | None = None  # the material's `uniform`/`const` declaration feeding it
+    # `auto` / `auto(budget)`: the plan sets `value` (shadergen/quality.py); until then it is
+    # the knob's truth. The budget: the given number, or None for the scene's error_budget.
+    auto: Auto | None = None
 
     def to_json(self) -> dict:
         d = {"type": self.type, "value": self.value, "uniform": self.uniform}
         if self.binding:
             d["binding"] = self.binding
+        if self.auto:
+            d["auto"] = {"budget": self.auto.budget}
         return d
+
+
+@dataclass(frozen=True)
+class Auto:
+    """A quality knob written `auto`: the cheapest setting whose float64 error against the
+    knob's truth is within `budget` (None: the scene's error_budget)."""
+    budget: float | None
+    span: Span | None = None
 
 
 @dataclass

@@ -86,8 +86,8 @@ def parse_define(arg: str) -> Define:
 def _check(d: Define, t: Technique, cat: dict[str, Technique]) -> ir.ParamValue:
     """The checker's own parameter check, as if `PARAM: VALUE` were written in the use."""
     from .dsl.checker import _Checker
-    if d.value.kind == "uniform":
-        raise _error(d.arg, "-D gives a constant; `uniform` is written in the .sg file",
+    if d.value.kind in ("uniform", "auto"):
+        raise _error(d.arg, f"-D gives a constant; `{d.value.kind}` is written in the .sg file",
                      4 + len(d.arg.partition("=")[0]) + 1, code="E-define")
     c = _Checker(cat)
     p = t.params[d.param]

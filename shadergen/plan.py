@@ -66,6 +66,13 @@ class Plan:
     # (target.toml `techniques`): those variants are not planned
     notes: list[str] = field(default_factory=list)
     frame: object = None         # frame.Frame when the scene declares frame outputs
+    choices: list = field(default_factory=list)   # quality.Choice: each `auto` knob's setting
+
+    @property
+    def cost_table(self):
+        """The cost table file the `auto` knobs were resolved with (a build input), or None."""
+        from . import costs, quality
+        return costs.path(quality.table_name(self.scene)) if self.choices else None
 
     @property
     def techniques(self) -> list[str]:
@@ -83,6 +90,8 @@ class Plan:
              "variants": [v.to_json() for v in self.variants]}
         if self.frame is not None:
             d["frame"] = self.frame.to_json()
+        if self.choices:
+            d["auto"] = [c.to_json() for c in self.choices]
         return d
 
 
@@ -141,6 +150,8 @@ def make_plan(scene: ir.Scene, only_targets: list[str] | None = None) -> Plan:
     """Every variant the scene needs; with frame outputs, less the passes none of them reads
     (culled: `check --plan` lists each with why)."""
     from .frame import build_frame
+    from .quality import resolve
+    choices = resolve(scene)         # `auto` knobs first: the frame and variants see the values
     cat, tgt = techniques(), targets()
     frame = build_frame(scene)
     names = [t for t in scene.targets if only_targets is None or t in only_targets]
@@ -161,4 +172,5 @@ def make_plan(scene: ir.Scene, only_targets: list[str] | None = None) -> Plan:
     if frame is not None:
         live = {(p.material, p.slot) for p in frame.passes}
         variants = [v for v in variants if (v.material, v.slot) in live]
-    return Plan(scene, [v for v in variants if v.target.emits(v.technique.name)], notes, frame)
+    return Plan(scene, [v for v in variants if v.target.emits(v.technique.name)], notes, frame,
+                choices)

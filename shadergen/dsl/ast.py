@@ -23,6 +23,7 @@ class Value:
     record    list[Field] (``{name: value}``)
     ident     str (enum value, true/false, or a name declared in the material)
     uniform   Value | None (``uniform`` / ``uniform(default)``)
+    auto      Value | None (``auto`` / ``auto(budget)``: a quality knob the plan sets)
     string    str (decoded; only ``import`` takes strings, never generated code)
     color     str (``#rrggbb`` / ``#rrggbbaa``, lower case)
     """

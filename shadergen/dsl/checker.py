@@ -12,7 +12,7 @@ import os
 from dataclasses import dataclass
 from pathlib import Path
 
-from .. import ir
+from .. import costs, ir
 from ..catalog import Param, Technique, techniques
 from ..errors import Diagnostic, ExitCode, ShadergenError, Span, fail
 from ..target import targets
@@ -35,6 +35,8 @@ SCENE_SETTINGS = {
                   "high: float32 everywhere; medium: targets may use reduced precision"),
     "error_budget": ("float", (1e-9, 1.0), None,
                      "largest absolute error the scene accepts per output channel"),
+    "cost_table": (f"enum({', '.join(costs.names())})", None, costs.DEFAULT_CLASS,
+                   "the committed cost table `auto` knobs are resolved with (shadergen/costs)"),
 }
 
 
@@ -113,6 +115,8 @@ class _Checker:
         if v.kind == "ident" and v.value in decls and not (
                 t.kind == "enum" and v.value in t.values) and v.value not in ("true", "false"):
             return self.bind(p, t, decls[v.value], tech, v.span)
+        if v.kind == "auto":
+            return self.auto(p, v, tech, conv)
         if v.kind == "uniform":
             if not p.uniform or not t.uniformable:
                 self.error(f"{what} cannot be a uniform", v.span,
@@ -131,6 +135,24 @@ class _Checker:
             return None
         value = conv(v, t)
         return None if value is None else ir.ParamValue(p.name, p.type, value, False, span)
+
+    def auto(self, p: Param, v: ast.Value, tech: str, conv) -> ir.ParamValue | None:
+        """`auto` / `auto(budget)`: a declared quality knob the plan sets (quality.py)."""
+        q = self.cat[tech].quality.get(p.name)
+        if q is None:
+            knobs = ", ".join(self.cat[tech].quality)
+            self.error(f"parameter '{p.name}' of {tech} is not a quality knob: it cannot be "
+                       f"auto", v.span, hint=f"its knobs: {knobs}" if knobs else
+                       f"{tech} declares no [quality.*] knob", code="E-auto")
+            return None
+        budget = None
+        if v.value is not None:
+            budget = Converter(self.error, f"the error budget of auto '{p.name}'",
+                               (1e-9, 1.0), "", self.suggest)(v.value, _type("float"))
+            if budget is None:
+                return None
+        return ir.ParamValue(p.name, p.type, q.truth, False, v.span,
+                             auto=ir.Auto(budget, v.span))
 
     def bind(self, p: Param, t: Type, entry: _Decl, tech: str, span) -> ir.ParamValue | None:
         """A parameter fed by a material's `uniform`/`const` declaration."""

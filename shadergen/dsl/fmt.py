@@ -62,6 +62,8 @@ def format_value(v: ast.Value) -> str:
         return "{" + ", ".join(f"{f.name}: {format_value(f.value)}" for f in v.value) + "}"
     if k == "uniform":
         return "uniform" if v.value is None else f"uniform({format_value(v.value)})"
+    if k == "auto":
+        return "auto" if v.value is None else f"auto({format_value(v.value)})"
     if k == "string":
         return format_string(v.value)
     return str(v.value)        # ident, color (already lower case)

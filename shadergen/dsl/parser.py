@@ -40,7 +40,7 @@ use: "use" NAME ("," NAME)*
 targets: "targets" NAME ("," NAME)*
 output: "output" NAME "=" NAME "." NAME "." NAME
 setting: NAME "=" value
-?value: number | tuple | list | record | ident | uniform | string | color
+?value: number | tuple | list | record | ident | uniform | auto | string | color
 number: NUMBER
 tuple: "(" value ("," value)+ [","] ")"
 list: "[" [value ("," value)* [","]] "]"
@@ -48,6 +48,7 @@ record: "{" [field ("," field)* [","]] "}"
 field: NAME ":" value
 ident: NAME
 uniform: "uniform" ["(" value ")"]
+auto: "auto" ["(" value ")"]
 string: STRING
 color: HEXCOLOR
 NUMBER: /[+-]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d+)?(?:%|[A-Za-z]\w*)?/
@@ -311,6 +312,8 @@ class _Build:
         if kind == "color":
             return ast.Value("color", str(ch[0]).lower(), span=span)
         inner = ch[0] if ch else None
+        if kind == "auto":
+            return ast.Value("auto", self.value(inner) if inner is not None else None, span=span)
         return ast.Value("uniform", self.value(inner) if inner is not None else None, span=span)
 
     def scene(self, t) -> ast.SceneDecl:

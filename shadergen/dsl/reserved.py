@@ -16,7 +16,7 @@ from ..target import targets
 
 MAX_NAME = 63          # C99 5.2.4.1: 63 significant initial characters in an identifier
 DSL_KEYWORDS = frozenset({"material", "scene", "use", "targets", "output", "uniform", "const",
-                          "import", "true", "false"})
+                          "import", "true", "false", "auto"})
 # shadergen's own namespace in generated code: entry points sg_*, uniforms u_*
 OWN = [(re.compile(r"sg_"), "names starting sg_ are shadergen's generated names"),
        (re.compile(r"u_"), "names starting u_ are shadergen's uniform names")]

@@ -179,6 +179,10 @@ class Converter:
             self.error(f"{label}: `uniform` may only be the whole value of a parameter", v.span,
                        code="E-not-uniform")
             return None
+        if v.kind == "auto":
+            self.error(f"{label}: `auto` may only be the whole value of a quality knob",
+                       v.span, code="E-auto")
+            return None
         if t.kind == "scalar":
             return self.scalar(v, t, label)
         if t.kind == "vector":

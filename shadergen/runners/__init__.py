@@ -14,7 +14,8 @@ from __future__ import annotations
 import functools
 import importlib
 
-from .base import BackendUnavailable, CompileError, Runner, RunRequest, parse_device
+from .base import (BackendUnavailable, CompileError, PassTimes, Runner, RunRequest,
+                   parse_device)
 
 _cache: dict[tuple[str, str | None], Runner | BackendUnavailable] = {}
 
@@ -87,5 +88,5 @@ def runnable_targets(names=None) -> list[str]:
             if (names is None or n in names) and can_start(t.runner)]
 
 
-__all__ = ["BackendUnavailable", "CompileError", "Runner", "RunRequest", "can_start",
+__all__ = ["BackendUnavailable", "CompileError", "PassTimes", "Runner", "RunRequest", "can_start",
            "get_runner", "parse_device", "runnable_targets", "runner_path", "runner_paths"]

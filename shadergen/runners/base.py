@@ -91,6 +91,19 @@ def env_index(variable: str) -> int | None:
     return int(value)
 
 
+@dataclass
+class PassTimes:
+    """Seconds of repeated runs of one pass alone (no upload or read-back), after warm-up.
+
+    `method` says how: "wall-minus-empty" (CPU drivers: draw/dispatch + finish, wall clock;
+    `empty` holds the same for an empty pass of the same size and outputs, whose median the
+    benchmark subtracts), "timer-query" (GL TIME_ELAPSED) or "profiling-events" (OpenCL
+    event start/end), where `empty` is empty: the device clock times the shader alone."""
+    samples: list[float]
+    empty: list[float]
+    method: str
+
+
 class Runner:
     name = "base"
 
@@ -106,6 +119,16 @@ class Runner:
         """The weight of texel 1 that this device's linear filter gives between two texels
         at each of probe_fractions() (a 2x1 texture holding 0 and 1)."""
         raise NotImplementedError
+
+    def time_pass(self, req: RunRequest, repeat: int, warmup: int = 2) -> PassTimes:
+        """Time `req`'s pass alone, `repeat` times after `warmup` untimed runs
+        (shadergen/bench); a runner without a pass timer raises BackendUnavailable."""
+        raise BackendUnavailable(f"the {self.name} runner has no pass timer")
+
+    def copy_request(self, size: tuple[int, int]) -> RunRequest:
+        """The bandwidth probe: a pass reading one RGBA float32 texture of `size` texel by
+        texel and writing it to one RGBA float32 output (2 * w * h * 16 bytes moved)."""
+        raise BackendUnavailable(f"the {self.name} runner has no bandwidth probe")
 
     def subtexel_bits(self) -> int | None:
         """This device's linear-filter precision, measured once (None: float weights)."""

@@ -23,11 +23,12 @@ from __future__ import annotations
 
 import os
 import re
+import time
 
 import numpy as np
 
-from shadergen.runners.base import (PROBE_N, BackendUnavailable, CompileError, Runner,
-                                    RunRequest, env_index, parse_device, with_defines)
+from shadergen.runners.base import (PROBE_N, BackendUnavailable, CompileError, PassTimes,
+                                    Runner, RunRequest, env_index, parse_device, with_defines)
 
 # The linear-filter probe (Runner.filter_weights): pixel i samples between the two texels
 # of `t` at fraction (i + 0.37) / PROBE_N.
@@ -39,6 +40,33 @@ void main() {{
     o = texture(t, vec2((0.5 + f) * 0.5, 0.5));
 }}
 """
+# The bandwidth probe (Runner.copy_request): texel in, texel out.
+_COPY = """#version 450 core
+layout(binding = 0) uniform sampler2D t;
+layout(location = 0) out vec4 o;
+void main() { o = texelFetch(t, ivec2(gl_FragCoord.xy), 0); }
+"""
+# Drivers that run shaders on the CPU: their TIME_ELAPSED misleads (llvmpipe reported 6.8 ms
+# for a pass that took 146 ms wall, issue #19), so passes are timed on the wall clock there.
+_CPU_RENDERERS = ("llvmpipe", "softpipe", "swiftshader", "software rasterizer")
+
+
+def _empty_fragment(outputs: int) -> str:
+    """A pass writing 0 to `outputs` colour attachments: what a draw costs without a shader."""
+    decl = "".join(f"layout(location = {i}) out vec4 o{i};\n" for i in range(outputs))
+    body = "".join(f" o{i} = vec4(0.0);" for i in range(outputs))
+    return f"#version 450 core\n{decl}void main() {{{body} }}\n"
+
+
+def _empty_compute(outputs: int, local) -> str:
+    decl = "".join(f"layout(rgba32f, binding = {i}) writeonly uniform image2D sg_img_o{i};\n"
+                   for i in range(outputs))
+    body = "".join(f" imageStore(sg_img_o{i}, ivec2(gl_GlobalInvocationID.xy), vec4(0.0));"
+                   for i in range(outputs))
+    return (f"#version 450 core\nlayout(local_size_x = {local[0]}, local_size_y = {local[1]})"
+            f" in;\n{decl}void main() {{{body} }}\n")
+
+
 def vertex_source(target: str) -> str:
     """The target's full-screen vertex program (target.toml [vertex]): the file the pack
     ships is the one validation draws with."""
@@ -112,6 +140,78 @@ class GLSLRunner(Runner):
                 for t in textures:
                     t.release()
         return out[0, :, 0]
+
+    @property
+    def on_cpu(self) -> bool:
+        """Whether the driver runs shaders on the CPU (timed on the wall clock)."""
+        with self.ctx:
+            renderer = self.ctx.info["GL_RENDERER"].lower()
+        return any(r in renderer for r in _CPU_RENDERERS)
+
+    def copy_request(self, size: tuple[int, int]) -> RunRequest:
+        w, h = size
+        texels = np.arange(w * h * 4, dtype=np.float32).reshape(h, w, 4) / (w * h * 4)
+        return RunRequest(_COPY, "main", size, {"t": texels}, {"t": "nearest"},
+                          outputs=["o"], stage="frag")
+
+    def time_pass(self, req: RunRequest, repeat: int, warmup: int = 2) -> PassTimes:
+        cpu = self.on_cpu              # before `with`: leaving a nested `with` unbinds ctx
+        with self.ctx:
+            return self._time_pass(req, repeat, warmup, cpu)
+
+    def _time_pass(self, req: RunRequest, repeat: int, warmup: int, cpu: bool) -> PassTimes:
+        import moderngl
+        ctx, (w, h) = self.ctx, req.size
+        local = None if req.stage == "frag" else compute_local_size(req.source)
+        prog = self._program(with_defines(req.source, req.defines), local is not None)
+        n = len(req.outputs)
+        empty = GLSLRunner._program(self, _empty_compute(n, local) if local else
+                                    _empty_fragment(n), local is not None)
+        textures = self._bind_inputs(prog, req)
+        targets = [ctx.texture((w, h), 4, dtype="f4") for _ in req.outputs]
+        fbo = None if local else ctx.framebuffer(color_attachments=targets)
+        vaos = [] if local else [ctx.vertex_array(p, []) for p in (prog, empty)]
+        try:
+            if local:
+                for i, (name, img) in enumerate(zip(req.outputs, targets)):
+                    img.bind_to_image(i, read=False, write=True)
+                    prog[_image_uniform(prog, name)].value = i
+                groups = (-(-w // local[0]), -(-h // local[1]), 1)
+
+                def draw(which):
+                    (prog, empty)[which].run(*groups)
+                    ctx.memory_barrier()
+            else:
+                fbo.use()
+                ctx.viewport = (0, 0, w, h)
+
+                def draw(which):
+                    vaos[which].render(moderngl.TRIANGLES, vertices=3)
+            query = None if cpu else ctx.query(time=True)
+
+            def timed(which) -> float:
+                if query is not None:
+                    with query:
+                        draw(which)
+                    return query.elapsed * 1e-9        # waits for the result
+                t0 = time.perf_counter()
+                draw(which)
+                ctx.finish()
+                return time.perf_counter() - t0
+            for _ in range(warmup):
+                draw(0)
+                draw(1)
+            ctx.finish()
+            samples, empties = [], []
+            for _ in range(repeat):        # interleaved: a load change hits both alike
+                samples.append(timed(0))
+                if cpu:
+                    empties.append(timed(1))
+            return PassTimes(samples, empties,
+                             "wall-minus-empty" if cpu else "timer-query")
+        finally:
+            for x in vaos + textures + targets + ([fbo] if fbo else []):
+                x.release()
 
     def _program(self, source: str, compute: bool):
         prog = self._programs.get(source)

@@ -8,8 +8,17 @@ driver evaluates mediump/lowp as highp, so this checks ES *semantics*, not fp16 
 """
 from __future__ import annotations
 
-from shadergen.runners.base import BackendUnavailable, CompileError
+from shadergen.runners.base import BackendUnavailable, CompileError, RunRequest
 from shadergen.targets.glsl.runner import GLSLRunner, vertex_source
+
+# The bandwidth probe (Runner.copy_request) in ES: ES and desktop stages do not link.
+_COPY = """#version 310 es
+precision highp float;
+precision highp sampler2D;
+layout(binding = 0) uniform sampler2D t;
+layout(location = 0) out vec4 o;
+void main() { o = texelFetch(t, ivec2(gl_FragCoord.xy), 0); }
+"""
 
 
 
@@ -21,6 +30,11 @@ class GLSLESRunner(GLSLRunner):
         if "GL_ARB_ES3_1_compatibility" not in self.ctx.extensions:
             raise BackendUnavailable(f"{self.describe()} lacks GL_ARB_ES3_1_compatibility: "
                                      f"it cannot run GLSL ES 3.10")
+
+    def copy_request(self, size: tuple[int, int]) -> RunRequest:
+        req = super().copy_request(size)
+        req.source = _COPY
+        return req
 
     def describe(self) -> str:
         return super().describe() + " (GLSL ES 3.10 via ARB_ES3_1_compatibility)"

@@ -14,11 +14,12 @@ pixel y 0; the kernel runs over a (width, height) global range.
 from __future__ import annotations
 
 import os
+import time
 
 import numpy as np
 
-from shadergen.runners.base import (PROBE_N, BackendUnavailable, CompileError, Runner,
-                                    RunRequest, env_index, parse_device)
+from shadergen.runners.base import (PROBE_N, BackendUnavailable, CompileError, PassTimes,
+                                    Runner, RunRequest, env_index, parse_device)
 
 # The linear-filter probe (Runner.filter_weights), as the glsl runner's.
 _PROBE = f"""__constant sampler_t s = CLK_NORMALIZED_COORDS_TRUE | CLK_ADDRESS_CLAMP_TO_EDGE |
@@ -30,6 +31,22 @@ kernel void probe(read_only image2d_t t, global float *o) {{
 }}
 """
 _VECTOR = {"vec2": 2, "vec3": 3, "vec4": 4, "color": 3}
+# The bandwidth probe (Runner.copy_request): texel in, texel out.
+_COPY = """__constant sampler_t s = CLK_NORMALIZED_COORDS_FALSE | CLK_ADDRESS_CLAMP_TO_EDGE |
+                          CLK_FILTER_NEAREST;
+kernel void copy(read_only image2d_t t, global float4 *o, int2 size) {
+    int x = get_global_id(0), y = get_global_id(1);
+    o[y * size.x + x] = read_imagef(t, s, (int2)(x, y));
+}
+"""
+
+
+def _empty_kernel(outputs: int) -> str:
+    """A kernel writing 0 to `outputs` buffers over the same range: a dispatch's own cost."""
+    args = "".join(f"global float4 *o{i}, " for i in range(outputs))
+    body = "".join(f" o{i}[y * size.x + x] = (float4)(0.0f);" for i in range(outputs))
+    return (f"kernel void sg_empty({args}int2 size) {{\n"
+            f" int x = get_global_id(0), y = get_global_id(1);{body}\n}}\n")
 
 
 class OpenCLRunner(Runner):
@@ -98,6 +115,59 @@ class OpenCLRunner(Runner):
         self.queue.finish()
         return out
 
+    @property
+    def on_cpu(self) -> bool:
+        return bool(self.device.type & self.cl.device_type.CPU)
+
+    def copy_request(self, size: tuple[int, int]) -> RunRequest:
+        w, h = size
+        texels = np.arange(w * h * 4, dtype=np.float32).reshape(h, w, 4) / (w * h * 4)
+        return RunRequest(_COPY, "copy", size, {"t": texels}, outputs=["o"], stage="kernel")
+
+    def _args(self, req: RunRequest):
+        cl, (w, h) = self.cl, req.size
+        args = []
+        for arr in req.textures.values():   # kernel argument order = declaration order
+            args.append(cl.image_from_array(self.ctx, np.ascontiguousarray(arr, np.float32),
+                                            num_channels=4, mode="r"))
+        args += [self._arg(t, v) for t, v in req.uniforms.values()]
+        bufs = [cl.Buffer(self.ctx, cl.mem_flags.READ_WRITE | cl.mem_flags.COPY_HOST_PTR,
+                          hostbuf=np.zeros((h, w, 4), np.float32)) for _ in req.outputs]
+        return args, bufs
+
+    def time_pass(self, req: RunRequest, repeat: int, warmup: int = 2) -> PassTimes:
+        cl, (w, h) = self.cl, req.size
+        prog = self.build(req.source, req.options + [f"-D {d}" for d in req.defines])
+        args, bufs = self._args(req)
+        size = np.array([w, h], np.int32)
+        kernel = cl.Kernel(prog, req.entry)
+        kernel.set_args(*args, *bufs, size)
+        empty = cl.Kernel(self.build(_empty_kernel(len(bufs)), []), "sg_empty")
+        empty.set_args(*bufs, size)
+        cpu = self.on_cpu
+        queue = self.queue if cpu else cl.CommandQueue(
+            self.ctx, properties=cl.command_queue_properties.PROFILING_ENABLE)
+
+        def timed(k) -> float:
+            if not cpu:
+                ev = cl.enqueue_nd_range_kernel(queue, k, (w, h), None)
+                ev.wait()
+                return (ev.profile.end - ev.profile.start) * 1e-9
+            t0 = time.perf_counter()
+            cl.enqueue_nd_range_kernel(queue, k, (w, h), None)
+            queue.finish()
+            return time.perf_counter() - t0
+        for _ in range(warmup):
+            cl.enqueue_nd_range_kernel(queue, kernel, (w, h), None)
+            cl.enqueue_nd_range_kernel(queue, empty, (w, h), None)
+        queue.finish()
+        samples, empties = [], []
+        for _ in range(repeat):            # interleaved: a load change hits both alike
+            samples.append(timed(kernel))
+            if cpu:
+                empties.append(timed(empty))
+        return PassTimes(samples, empties, "wall-minus-empty" if cpu else "profiling-events")
+
     def _arg(self, typ: str, value):
         if typ in _VECTOR:
             v = np.zeros(4 if _VECTOR[typ] >= 3 else 2, np.float32)  # float3 is 16 bytes
@@ -108,13 +178,7 @@ class OpenCLRunner(Runner):
     def run(self, req: RunRequest) -> dict[str, np.ndarray]:
         cl, (w, h) = self.cl, req.size
         prog = self.build(req.source, req.options + [f"-D {d}" for d in req.defines])
-        args = []
-        for arr in req.textures.values():   # kernel argument order = declaration order
-            args.append(cl.image_from_array(self.ctx, np.ascontiguousarray(arr, np.float32),
-                                            num_channels=4, mode="r"))
-        args += [self._arg(t, v) for t, v in req.uniforms.values()]
-        bufs = [cl.Buffer(self.ctx, cl.mem_flags.READ_WRITE | cl.mem_flags.COPY_HOST_PTR,
-                          hostbuf=np.zeros((h, w, 4), np.float32)) for _ in req.outputs]
+        args, bufs = self._args(req)
         args += bufs + [np.array([w, h], np.int32)]
         kernel = cl.Kernel(prog, req.entry)
         kernel(self.queue, (w, h), None, *args)

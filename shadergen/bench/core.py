@@ -1,0 +1,205 @@
+"""The benchmark: for each technique use, the run time of its pass alone on every backend
+against its error, over each quality knob's settings; the bandwidth bound beside each time;
+the folded build against the one with every uniformable parameter a uniform.
+
+Errors are max_abs (the measure `error_budget` and `auto` budgets use) and rmse of the
+backend's output against the float64 reference at the knob's truth setting; the reference's
+own error at each setting (`algorithmic`) is beside it. Only ratios within one run mean much
+on a shared machine: every figure of a case comes from the same run.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from .. import ir
+from ..catalog import Technique, techniques
+from ..errors import fail
+from ..inputs import make_inputs
+from ..metrics import compare
+from ..plan import Variant
+from ..reference import REFERENCES
+from ..render import render_variant
+from ..runners import BackendUnavailable, get_runner
+from ..target import targets as all_targets
+from ..validate import request_for
+from .measure import Timing, bandwidth, pass_bytes, time_pass
+from .pareto import front
+
+
+@dataclass
+class Case:
+    """One technique use to benchmark: a scene's material slot, or a technique's defaults."""
+    material: str
+    slot: str
+    technique: Technique
+    params: dict                       # name -> value (the use's; defaults filled in)
+
+    @property
+    def name(self) -> str:
+        return f"{self.material}.{self.slot}"
+
+
+@dataclass
+class Point:
+    value: object
+    algorithmic: dict                  # {"max_abs", "rmse"}: reference(value) vs truth
+    time: dict[str, Timing] = field(default_factory=dict)       # target -> pass alone
+    error: dict[str, dict] = field(default_factory=dict)        # target -> {"max_abs","rmse"}
+    on_front: dict[str, bool] = field(default_factory=dict)     # target -> on its front
+
+    def to_json(self) -> dict:
+        return {"value": self.value, "algorithmic": self.algorithmic,
+                "time": {k: t.to_json() for k, t in self.time.items()},
+                "error": self.error, "on_front": self.on_front}
+
+
+@dataclass
+class Sweep:
+    knob: str
+    truth: object
+    default: object                    # the use's setting (the shipped default by --technique)
+    points: list[Point]
+    why_default: str = ""              # [quality.<knob>] default_off_front, where declared
+
+    def default_on_front(self, target: str) -> bool | None:
+        for p in self.points:
+            if p.value == self.default and target in p.on_front:
+                return p.on_front[target]
+        return None
+
+    def to_json(self) -> dict:
+        return {"knob": self.knob, "truth": self.truth, "default": self.default,
+                "why_default": self.why_default, "points": [p.to_json() for p in self.points]}
+
+
+@dataclass
+class CaseResult:
+    case: Case
+    bytes: int                                        # one pass reads + writes, at this size
+    folded: dict[str, Timing] = field(default_factory=dict)
+    uniform: dict[str, Timing] = field(default_factory=dict)
+    uniforms: list[str] = field(default_factory=list)     # the parameters made uniforms
+    sweeps: list[Sweep] = field(default_factory=list)
+
+    def to_json(self, bw: dict) -> dict:
+        return {"case": self.case.name, "technique": self.case.technique.name,
+                "bytes": self.bytes, "uniforms": self.uniforms,
+                "folded": {k: t.to_json() | {"bound_ms": self.bytes / bw[k] * 1e3}
+                           for k, t in self.folded.items()},
+                "uniform": {k: t.to_json() for k, t in self.uniform.items()},
+                "sweeps": [s.to_json() for s in self.sweeps]}
+
+
+@dataclass
+class BenchResult:
+    size: tuple[int, int]
+    repeat: int
+    devices: dict[str, str]                       # target -> runner.describe()
+    bandwidth: dict[str, float]                   # target -> bytes / s (copy probe)
+    cases: list[CaseResult]
+    skipped: dict[str, str]                       # target -> why it was not timed
+
+    def to_json(self) -> dict:
+        return {"size": list(self.size), "repeat": self.repeat, "devices": self.devices,
+                "bandwidth_gb_s": {k: v / 1e9 for k, v in self.bandwidth.items()},
+                "skipped": self.skipped,
+                "cases": [c.to_json(self.bandwidth) for c in self.cases]}
+
+
+def technique_case(name: str) -> Case:
+    t = techniques().get(name)
+    if t is None:
+        raise fail(f"unknown technique {name!r}", hint="see `shadergen list`",
+                   code="E-unknown-technique")
+    return Case("bench", t.slot, t, {n: p.default for n, p in t.params.items()})
+
+
+def scene_cases(scene: ir.Scene) -> list[Case]:
+    """Every material use of the scene, with its parameters (as planned: auto resolved)."""
+    from ..plan import make_plan
+    plan = make_plan(scene)
+    seen, out = set(), []
+    for v in plan.variants:
+        if (v.material, v.slot) not in seen:
+            seen.add((v.material, v.slot))
+            out.append(Case(v.material, v.slot, v.technique,
+                            {n: p.value for n, p in v.params.items()}))
+    return out
+
+
+def _variant(case: Case, target: str, params: dict, uniform: bool) -> Variant:
+    t = case.technique
+    pv = {n: ir.ParamValue(n, p.type, params[n], uniform and p.uniform)
+          for n, p in t.params.items()}
+    return Variant(case.material, case.slot, t, all_targets()[target], pv)
+
+
+def _error(outs: dict, ref: dict, t: Technique) -> dict:
+    ms = [compare(outs[o.name], ref[o.name], t.tolerance.max_abs, o.channels)
+          for o in t.outputs.values()]
+    return {"max_abs": max(m.max_abs for m in ms), "rmse": max(m.rmse for m in ms)}
+
+
+def _knobs(t: Technique, knob: str | None) -> list[str]:
+    if knob is None:
+        return list(t.quality)
+    if knob not in t.quality:
+        raise fail(f"{t.name} has no quality knob {knob!r}",
+                   hint=("its knobs: " + ", ".join(t.quality)) if t.quality else
+                   "it declares no [quality.*] knob", code="E-knob")
+    return [knob]
+
+
+def bench(cases: list[Case], size=(128, 128), target_names: list[str] | None = None,
+          knob: str | None = None, repeat: int = 7, seed: int = 0,
+          progress=None) -> BenchResult:
+    """Time and measure every case on every target that can run it with a pass timer."""
+    names = target_names or sorted(all_targets())
+    runners, skipped, devices, bw = {}, {}, {}, {}
+    for n in names:
+        try:
+            r = get_runner(all_targets()[n].runner)
+            bw[n], _ = bandwidth(r, size, repeat)
+        except BackendUnavailable as e:
+            skipped[n] = str(e)
+            continue
+        runners[n], devices[n] = r, r.describe()
+    results = []
+    for case in cases:
+        t = case.technique
+        if progress:
+            progress(case.name)
+        inputs = make_inputs(t.inputs, tuple(size), seed)
+        emitting = [n for n in runners if all_targets()[n].emits(t.name)]
+        res = CaseResult(case, 0, uniforms=sorted(n for n, p in t.params.items() if p.uniform))
+
+        def timed(n, params, uniform):
+            v = _variant(case, n, params, uniform)
+            req = request_for(v, render_variant(v), inputs, tuple(size))
+            res.bytes = pass_bytes(req)
+            return time_pass(runners[n], req, repeat), req
+        for n in emitting:
+            res.folded[n], _ = timed(n, case.params, False)
+            if res.uniforms:
+                res.uniform[n], _ = timed(n, case.params, True)
+        for k in _knobs(t, knob) if t.quality or knob else []:
+            q = t.quality[k]
+            truth_ref = REFERENCES[t.name](inputs, case.params | {k: q.truth})
+            points = []
+            for value in sorted(set(q.values) | {q.truth}):
+                params = case.params | {k: value}
+                p = Point(value, _error(REFERENCES[t.name](inputs, params), truth_ref, t))
+                for n in emitting:
+                    p.time[n], req = timed(n, params, False)
+                    p.error[n] = _error(runners[n].run(req), truth_ref, t)
+                points.append(p)
+            for n in emitting:
+                marks = front([(p.time[n].median, p.error[n]["max_abs"]) for p in points])
+                for p, on in zip(points, marks):
+                    p.on_front[n] = on
+            res.sweeps.append(Sweep(k, q.truth, case.params[k], points, q.why_default))
+        results.append(res)
+    for n in names:
+        if n in runners and not any(n in c.folded for c in results):
+            skipped.setdefault(n, "emits none of these techniques")
+    return BenchResult(tuple(size), repeat, devices, bw, results, skipped)
