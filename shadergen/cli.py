@@ -647,6 +647,9 @@ def tune_cmd(technique, knob, backends, size, repeat, as_json):
     """
     from .bench import command
     cases, _ = command.cases_for(None, None, [technique], [])
+    if not cases[0].technique.quality:
+        raise fail(f"{technique} declares no quality knob: nothing to tune",
+                   hint="`shadergen bench --technique NAME` times any technique", code="E-knob")
     r, plots = command.run(cases, _size(size) or (128, 128), list(backends) or None, knob,
                            repeat, None, None)
     _bench_report(r, plots, as_json)

@@ -1,8 +1,12 @@
-"""A validation report people can look at: report.html + PNG images + report.json.
+"""A validation report people can look at: report.html + one PNG per case + report.json.
 
-Per case (material slot) and output: the reference image, each backend's image, and diff
-heatmaps (each backend vs the reference, and backend vs backend), with the metrics table and
-the tolerance's reason. Images are shown upright (row 0 of the arrays is the bottom row).
+The summary is a triage list: every case's worst error as a fraction of its tolerance on a
+log-scale bar, failures first, with links to the case's benchmark plots (docs/bench.md)
+where they exist. Per case (material slot) one combined image: a row per output (the
+reference, each backend, diff heatmaps of each backend vs the reference and backend vs
+backend) and a row of inputs, with the metrics table and the tolerance's reason. One image a
+case keeps the report light (at 64x64 the showcase's was 738 PNGs). Images are shown upright
+(row 0 of the arrays is the bottom row).
 Files are deterministic: same report -> same bytes (no timestamps; PNGs written here with
 zlib, no imaging library needed).
 """
@@ -11,6 +15,7 @@ from __future__ import annotations
 import html
 import json
 import math
+import os
 import re
 import shutil
 import struct
@@ -104,28 +109,25 @@ def _fmt(x) -> str:
     return f"{x:.3g}"
 
 
-def _case_images(case: CaseResult, folder: Path, rel: str) -> dict:
-    """Write the case's PNGs; return {output: {"reference": path, "<target>": path,
-    "diff:<target>": path, "diff:<a>~<b>": path}} with paths relative to the report."""
-    out: dict[str, dict[str, str]] = {}
+GAP = 2                            # pixels between the tiles of a case's image
+GAP_RGB = (128, 128, 128)
+
+
+def _case_tiles(case: CaseResult) -> list[tuple[str, str, np.ndarray]]:
+    """(row, key, upright RGB) of every picture of the case: per output the reference,
+    each backend, |backend - reference| and |a - b| heatmaps; then the inputs."""
+    tiles = []
     tol = {b.target: m.tolerance for b in case.backends for m in b.metrics.values()}
     for o, ch in case.channels.items():
         if o not in case.reference:
             continue
         ref = case.reference[o]
         show = Display(ref, ch)
-        imgs = out.setdefault(o, {})
-
-        def put(key: str, rgb: np.ndarray) -> None:
-            name = f"{_slug(o)}.{_slug(key.replace(':', '-').replace('~', '-vs-'))}.png"
-            write_png(folder / name, rgb)
-            imgs[key] = f"{rel}/{name}"
-        put("reference", show(ref))
+        tiles.append((o, "reference", show(ref)))
         ran = [b for b in case.backends if o in b.outputs]
-        for b in ran:
-            put(b.target, show(b.outputs[o]))
-        for b in ran:
-            put(f"diff:{b.target}", heatmap(b.outputs[o], ref, tol[b.target], ch))
+        tiles += [(o, b.target, show(b.outputs[o])) for b in ran]
+        tiles += [(o, f"diff:{b.target}", heatmap(b.outputs[o], ref, tol[b.target], ch))
+                  for b in ran]
         for key, m in case.cross.items():
             pair, out_name = key.rsplit(":", 1)
             if out_name != o:
@@ -134,12 +136,67 @@ def _case_images(case: CaseResult, folder: Path, rel: str) -> dict:
             oa = next(x.outputs[o] for x in case.backends if x.target == a)
             ob = next(x.outputs[o] for x in case.backends if x.target == b)
             d = np.maximum(abs_diff(oa, ob, ch), abs_diff(ob, oa, ch))
-            put(f"diff:{pair}", heatmap(d[..., None], np.zeros_like(d)[..., None],
-                                        m.tolerance, 1))
-    for name, arr in case.inputs.items():    # "in-": no identifier (output name) has a '-'
-        out.setdefault("_inputs", {})[name] = f"{rel}/in-{_slug(name)}.png"
-        write_png(folder / f"in-{_slug(name)}.png", Display(arr, 3)(arr))
-    return out
+            tiles.append((o, f"diff:{pair}", heatmap(d[..., None], np.zeros_like(d)[..., None],
+                                                     m.tolerance, 1)))
+    # "_inputs": no identifier (output name) starts with '_'
+    tiles += [("_inputs", name, Display(arr, 3)(arr)) for name, arr in case.inputs.items()]
+    return tiles
+
+
+def _case_images(case: CaseResult, path: Path, rel: str) -> dict:
+    """Write the case's one PNG (a grid: a row per output, a row of inputs); return
+    {"file": rel, "tiles": {row: {key: [x, y, w, h]}}} (boxes in the PNG, top-left origin)."""
+    tiles = _case_tiles(case)
+    rows = list(dict.fromkeys(r for r, _, _ in tiles))
+    th = max((t.shape[0] for _, _, t in tiles), default=1)
+    tw = max((t.shape[1] for _, _, t in tiles), default=1)
+    cols = max((sum(1 for r, _, _ in tiles if r == row) for row in rows), default=1)
+    sheet = np.empty((len(rows) * (th + GAP) - GAP if rows else 1,
+                      cols * (tw + GAP) - GAP, 3), np.uint8)
+    sheet[...] = GAP_RGB
+    boxes: dict[str, dict[str, list[int]]] = {}
+    for row_i, row in enumerate(rows):
+        for col, (_, key, rgb) in enumerate(t for t in tiles if t[0] == row):
+            y, x = row_i * (th + GAP), col * (tw + GAP)
+            sheet[y:y + rgb.shape[0], x:x + rgb.shape[1]] = rgb
+            boxes.setdefault(row, {})[key] = [x, y, int(rgb.shape[1]), int(rgb.shape[0])]
+    write_png(path, sheet)
+    return {"file": rel, "tiles": boxes}
+
+
+def worst_ratio(case: CaseResult) -> float | None:
+    """The case's largest error as a fraction of its tolerance (None: nothing compared)."""
+    ms = [m for b in case.backends for m in b.metrics.values()] + list(case.cross.values())
+    ratios = [math.inf if (m.nan or m.inf) else m.max_abs / m.tolerance
+              for m in ms if m.tolerance and m.tolerance > 0]
+    return max(ratios) if ratios else None
+
+
+BAR_DECADES = (-6, 2)              # the summary bar spans 1e-6 .. 1e2 of the tolerance
+
+
+def _bar(ratio: float | None) -> str:
+    """An inline log-scale bar of error / tolerance; the tick is the tolerance."""
+    if ratio is None:
+        return "<td class=l>-</td>"
+    lo, hi = BAR_DECADES
+    f = 1.0 if not math.isfinite(ratio) else \
+        min(max((math.log10(max(ratio, 1e-300)) - lo) / (hi - lo), 0.0), 1.0)
+    tick = -lo / (hi - lo)
+    colour = "#c00" if ratio > 1 else "#2a8a3a"
+    return (f'<td class=l><span class="bar"><span style="width:{f:.1%};background:{colour}">'
+            f'</span><i style="left:{tick:.1%}"></i></span> {_fmt(ratio)}</td>')
+
+
+def bench_plots(technique: str, report_folder: Path) -> list[str]:
+    """Links (relative to the report) to the technique's plots in the checkout's
+    docs/img/bench (written by docs/bench.md's command), where there are any."""
+    from .resources import techniques_root
+    plots = techniques_root().parent / "docs" / "img" / "bench"
+    if not plots.is_dir():
+        return []
+    return [os.path.relpath(p, report_folder.resolve()).replace(os.sep, "/")
+            for p in sorted(plots.glob(f"{technique}.*.png"))]
 
 
 _CSS = """
@@ -154,6 +211,11 @@ figure img { width: 192px; image-rendering: pixelated; border: 1px solid #999;
              background: #000; }
 figure.small img { width: 96px; }
 figcaption { font-size: 12px; text-align: center; }
+.bar { display: inline-block; position: relative; width: 160px; height: 10px;
+       background: #eee; vertical-align: middle; }
+.bar span { display: block; height: 10px; }
+.bar i { position: absolute; top: -2px; width: 1px; height: 14px; background: #000; }
+img.sheet { image-rendering: pixelated; border: 1px solid #999; max-width: 100%; }
 .legend span { display: inline-block; width: 14px; height: 14px; vertical-align: middle; }
 pre { background: #f7f7f7; padding: 6px; white-space: pre-wrap; max-width: 1000px; }
 """
@@ -210,18 +272,15 @@ def _case_html(case: CaseResult, images: dict, anchor: str) -> str:
     if case.tolerance_reason:
         parts.append(f"<details><summary>why this tolerance</summary><pre>"
                      f"{html.escape(case.tolerance_reason)}</pre></details>")
-    for o in case.channels:
-        imgs = images.get(o, {})
-        if not imgs:
-            continue
-        parts.append(f"<h3>output {html.escape(o)}</h3><div>")
-        parts += [_fig(src, "reference (float64)" if key == "reference" else
-                       f"|{key[5:]}| error" if key.startswith("diff:") else key)
-                  for key, src in imgs.items()]
-        parts.append("</div>")
-    if images.get("_inputs"):
-        parts.append("<h3>inputs</h3><div>" + "".join(
-            _fig(src, name, "small") for name, src in images["_inputs"].items()) + "</div>")
+    if images.get("tiles"):
+        rows = "".join(f"<li>{html.escape('inputs' if row == '_inputs' else 'output ' + row)}: "
+                       + ", ".join(html.escape("reference (float64)" if k == "reference" else
+                                               f"|{k[5:]}| error" if k.startswith("diff:")
+                                               else k) for k in keys) + "</li>"
+                       for row, keys in images["tiles"].items())
+        parts.append(f'<img class="sheet" src="{html.escape(images["file"])}" alt="'
+                     f'{html.escape(case.material)}.{html.escape(case.slot)} images">'
+                     f"<p>rows, left to right:</p><ul>{rows}</ul>")
     return "\n".join(parts)
 
 
@@ -231,19 +290,24 @@ def write_report(report: Report, folder: str | Path) -> Path:
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
     for stale in (folder / "img").glob("[0-9][0-9][0-9]-*"):    # a previous report's images
-        shutil.rmtree(stale)
+        shutil.rmtree(stale) if stale.is_dir() else stale.unlink()
     data = report.to_json(timings=False)          # deterministic files
     sections, index = [], []
     for i, (case, cj) in enumerate(zip(report.cases, data["cases"])):
         anchor = _slug(f"{case.material}.{case.slot}")
-        rel = f"img/{i:03d}-{anchor}"
+        rel = f"img/{i:03d}-{anchor}.png"
         images = _case_images(case, folder / rel, rel)
         cj["images"] = images
         sections.append(_case_html(case, images, anchor))
-        index.append(f'<tr><td class=l><a href="#{anchor}">{html.escape(case.material)}.'
-                     f"{html.escape(case.slot)}</a></td><td class=l>{html.escape(case.technique)}"
-                     f"</td><td class=l>{html.escape(case.category)}</td><td>{_status(case.ok)}"
-                     "</td></tr>")
+        ratio = worst_ratio(case)
+        links = " ".join(f'<a href="{html.escape(p)}">{html.escape(p.rsplit(".", 2)[-2])}</a>'
+                         for p in bench_plots(case.technique, folder))
+        index.append((case.ok, -(ratio if ratio is not None else -1), i,
+                      f'<tr><td>{_status(case.ok)}</td><td class=l><a href="#{anchor}">'
+                      f"{html.escape(case.material)}.{html.escape(case.slot)}</a></td>"
+                      f"<td class=l>{html.escape(case.technique)}</td><td class=l>"
+                      f"{html.escape(case.category)}</td>{_bar(ratio)}<td class=l>"
+                      f"{links or '-'}</td></tr>"))
     devices = "".join(f"<li>{html.escape(t)}: {html.escape(d)}</li>"
                       for t, d in sorted(report.devices.items()))
     skipped = "".join(f'<li class="skip">{html.escape(t)} skipped: {html.escape(r)}</li>'
@@ -263,8 +327,12 @@ def write_report(report: Report, folder: str | Path) -> Path:
 {len(report.cases)} case(s), {report.ran} backend run(s).</p>
 <ul>{devices}{skipped}</ul>
 {legend}
-<table><tr><th class=l>material.slot</th><th class=l>technique</th><th class=l>category</th>
-<th></th></tr>{''.join(index)}</table>
+<p>Cases, failures first, then by worst error against tolerance (the bar: log scale
+1e{BAR_DECADES[0]} .. 1e+{BAR_DECADES[1]} of the tolerance, the tick at the tolerance; NaN/Inf fill
+it); bench: the technique's error-against-time plots (docs/bench.md).</p>
+<table><tr><th></th><th class=l>material.slot</th><th class=l>technique</th>
+<th class=l>category</th><th class=l>worst error / tolerance</th><th class=l>bench</th></tr>
+{''.join(row for *_, row in sorted(index))}</table>
 {''.join(f'<section>{s}</section>' for s in sections)}
 </body></html>
 """

@@ -64,7 +64,7 @@ def test_report_html_names_only_images_that_exist(report_dir):
     assert page.startswith("<!DOCTYPE html>") and "face.specular" in page
     p = _Images()
     p.feed(page)
-    assert len(p.srcs) >= 6
+    assert len(p.srcs) == 1                 # one combined image a case keeps the report light
     for src in p.srcs:
         img = read_png(report_dir / src)
         assert img.shape[2] == 3 and img.shape[0] >= 1
@@ -72,12 +72,16 @@ def test_report_html_names_only_images_that_exist(report_dir):
 
 def test_each_output_has_reference_backends_and_heatmaps(report_dir):
     data = json.loads((report_dir / "report.json").read_text())
-    imgs = data["cases"][0]["images"]["specular"]
+    images = data["cases"][0]["images"]
+    imgs = images["tiles"]["specular"]
     assert set(imgs) == {"reference", "glsl", "opencl", "diff:glsl", "diff:opencl",
                          "diff:glsl~opencl"}
-    for src in imgs.values():
-        assert read_png(report_dir / src).shape == (24, 40, 3)
-    assert set(data["cases"][0]["images"]["_inputs"]) == {"normal", "position", "specular_map"}
+    sheet = read_png(report_dir / images["file"])
+    for key, (x, y, w, h) in imgs.items():
+        assert (w, h) == (40, 24)
+        assert sheet[y:y + h, x:x + w].shape == (24, 40, 3)
+    assert set(images["tiles"]["_inputs"]) == {"normal", "position", "specular_map"}
+    assert len(list(report_dir.rglob("*.png"))) == len(data["cases"])
     assert "seconds" not in json.dumps(data)            # no timings: deterministic files
 
 
@@ -106,8 +110,13 @@ def test_a_failing_report_is_still_written(tmp_path):
     page = (tmp_path / "r/report.html").read_text()
     assert 'class="fail">FAIL' in page
     data = json.loads((tmp_path / "r/report.json").read_text())
-    heat = read_png(tmp_path / "r" / data["cases"][0]["images"]["specular"]["diff:opencl"])
+    images = data["cases"][0]["images"]
+    x, y, w, h = images["tiles"]["specular"]["diff:opencl"]
+    heat = read_png(tmp_path / "r" / images["file"])[y:y + h, x:x + w]
     assert (heat == OVER_RGB).all(-1).any()              # the failing pixels are red
+    # the summary puts the failure first, its bar past the tolerance tick
+    first = page.split("<th class=l>bench</th></tr>", 1)[1].split("</tr>", 1)[0]
+    assert 'class="fail">FAIL' in first and "background:#c00" in first
 
 
 def test_heatmap_scale_nan_and_orientation():
@@ -154,7 +163,7 @@ def test_report_opens_as_a_page_with_images_in_a_browser(report_dir, tmp_path):
 
 def test_a_new_report_replaces_the_old_images(tmp_path):
     require_runner("glsl")
-    stale = tmp_path / "img/007-old.case/x.png"
+    stale = tmp_path / "img/007-old.case/x.png"     # an older report's per-output folders
     stale.parent.mkdir(parents=True)
     stale.write_bytes(b"old")
     r = CliRunner().invoke(main, ["validate", SKIN, "--size", "8x8", "--backend", "glsl",

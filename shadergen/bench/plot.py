@@ -5,6 +5,7 @@ wheels for every platform here, and writes deterministic files when its metadata
 """
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 from ..errors import fail
@@ -18,6 +19,13 @@ def available() -> bool:
     except ImportError:
         return False
     return True
+
+
+def plot_name(case, knob: str) -> str:
+    """<technique>.<knob>.png (a technique at its defaults), else
+    <technique>.<material>.<slot>.<knob>.png: the validation report finds them by technique."""
+    where = "" if case.material == "bench" else f"{case.material}.{case.slot}."
+    return f"{case.technique.name}.{where}{knob}.png"
 
 
 def plot(r, folder: Path) -> dict:
@@ -41,7 +49,7 @@ def plot(r, folder: Path) -> dict:
                 fr = sorted((x, y) for x, y, p in pts if p.on_front[n])
                 ax.plot([x for x, _ in fr], [y for _, y in fr], lw=1)
                 for x, y, p in pts:
-                    ax.annotate(str(p.value), (x, y), fontsize=7, xytext=(3, 3),
+                    ax.annotate(json.dumps(p.value), (x, y), fontsize=7, xytext=(3, 3),
                                 textcoords="offset points")
                     if p.value == s.default:
                         ax.scatter([x], [y], s=90, facecolors="none", edgecolors="k", lw=0.8)
@@ -51,7 +59,7 @@ def plot(r, folder: Path) -> dict:
             ax.set_title(f"{c.case.technique.name}: {s.knob} (ringed: default)", fontsize=9)
             ax.legend(fontsize=7)
             fig.tight_layout()
-            name = f"{c.case.name}.{s.knob}.png".replace("/", "_")
+            name = plot_name(c.case, s.knob)
             fig.savefig(folder / name, metadata={"Software": None})
             plt.close(fig)
             out[c.case.name, s.knob] = name

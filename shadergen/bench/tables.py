@@ -1,7 +1,14 @@
 """The benchmark as text: aligned tables for the terminal, Markdown for docs/bench.md."""
 from __future__ import annotations
 
+import json
+
 from .core import BenchResult, CaseResult
+
+
+def _v(value) -> str:
+    """A setting as the DSL and the cost table spell it (true, 12, 0.5)."""
+    return json.dumps(value)
 
 
 def _ms(x: float) -> str:
@@ -27,7 +34,7 @@ def _rows_sweep(s, names) -> list[list[str]]:
     rows = [head]
     for p in s.points:
         mark = " (default)" if p.value == s.default else " (truth)" if p.value == s.truth else ""
-        rows.append([f"{p.value}{mark}", f"{p.algorithmic['max_abs']:.3g}"] +
+        rows.append([f"{_v(p.value)}{mark}", f"{p.algorithmic['max_abs']:.3g}"] +
                     [x for n in names for x in
                      (_ms(p.time[n].median), f"{p.error[n]['max_abs']:.3g}",
                       "*" if p.on_front[n] else "")])
@@ -47,9 +54,9 @@ def _md(rows) -> str:
 def _front_note(s, names) -> str:
     off = [n for n in names if s.default_on_front(n) is False]
     if not off:
-        return f"default {s.knob} = {s.default} is on the measured front on every target"
+        return f"default {s.knob} = {_v(s.default)} is on the measured front on every target"
     why = s.why_default or "NO REASON DECLARED ([quality.%s] default_off_front)" % s.knob
-    return f"default {s.knob} = {s.default} is off the front on {', '.join(off)}: {why}"
+    return f"default {s.knob} = {_v(s.default)} is off the front on {', '.join(off)}: {why}"
 
 
 def text(r: BenchResult) -> str:
@@ -60,7 +67,7 @@ def text(r: BenchResult) -> str:
                 _align(_rows_base(r, c))]
         for s in c.sweeps:
             names = sorted(s.points[0].time)
-            out += [f"  {s.knob} against truth {s.truth} (* = Pareto front of time, error)",
+            out += [f"  {s.knob} against truth {_v(s.truth)} (* = Pareto front of time, error)",
                     _align(_rows_sweep(s, names)), "  " + _front_note(s, names)]
     return "\n".join(out)
 
@@ -76,7 +83,7 @@ def markdown(r: BenchResult, plots: dict | None = None) -> str:
                 _md(_rows_base(r, c)), ""]
         for s in c.sweeps:
             names = sorted(s.points[0].time)
-            out += [f"`{s.knob}` against truth {s.truth} (`*`: on the Pareto front of "
+            out += [f"`{s.knob}` against truth {_v(s.truth)} (`*`: on the Pareto front of "
                     f"time and error on that target):", "", _md(_rows_sweep(s, names)), "",
                     _front_note(s, names) + ".", ""]
             if (c.case.name, s.knob) in plots:
