@@ -58,7 +58,8 @@ def test_the_copy_probe_moves_the_data_and_the_timer_times_it(target):
 
 def test_a_sweep_measures_every_setting_against_the_truth():
     name = _target()
-    r = bench([technique_case(TECH)], size=(32, 32), target_names=[name, "cpp"], repeat=1)
+    r = bench([technique_case(TECH)], size=(32, 32), target_names=[name, "cpp"], knob="taps",
+              repeat=1)
     (c,) = r.cases
     assert set(c.folded) == {name} and set(c.uniform) == {name} and c.uniforms == ["radius"]
     (s,) = c.sweeps
@@ -77,9 +78,24 @@ def test_a_sweep_measures_every_setting_against_the_truth():
     assert "cpp" in r.skipped and "cpp" not in r.devices   # no pass timer: said, not timed
 
 
+def test_the_precision_modes_are_a_knob_of_every_technique():
+    name = _target()
+    r = bench([technique_case("pyramid_downsample")], size=(16, 16), target_names=[name],
+              knob="precision", repeat=1)
+    (s,) = r.cases[0].sweeps
+    by = {p.value: p for p in s.points}
+    assert list(by) == ["high", "medium", "fast"] and s.default == "high"
+    tol = techniques()["pyramid_downsample"].tolerance.max_abs
+    assert by["high"].algorithmic["max_abs"] == 0 and by["high"].error[name]["max_abs"] <= tol
+    # float16 storage gives up about 2^-11 of the values, on the backend as in float64
+    assert 0 < by["medium"].algorithmic["max_abs"] <= 2 * by["medium"].error[name]["max_abs"]
+    assert s.why_default                         # the default's place on the front explained
+
+
 def test_cli_table_json_and_the_tune_alias():
     name = _target()
-    args = ["--technique", TECH, "--size", "16x16", "--repeat", "1", "--target", name]
+    args = ["--technique", TECH, "--size", "16x16", "--repeat", "1", "--target", name,
+            "--knob", "taps"]
     out = CliRunner().invoke(main, ["bench", *args])
     assert out.exit_code == 0, out.output
     assert f"{name} ms" in out.output and "uniform/folded" in out.output
@@ -87,6 +103,7 @@ def test_cli_table_json_and_the_tune_alias():
     sweep = data["cases"][0]["sweeps"][0]
     assert sweep["knob"] == "taps" and data["cases"][0]["folded"][name]["bound_ms"] > 0
     alias = CliRunner().invoke(main, ["tune", TECH, *args[2:], "--json"])
+    assert CliRunner().invoke(main, ["tune", "skin_oily_blinn_phong"]).exit_code == 2
     assert json.loads(alias.output)["cases"][0]["technique"] == TECH
 
 
@@ -101,7 +118,7 @@ def test_plot_writes_one_png_per_knob(tmp_path):
     name = _target()
     out = CliRunner().invoke(main, ["bench", "--technique", "pyramid_downsample", "--size",
                                     "16x16", "--repeat", "1", "--target", name, "--plot",
-                                    str(tmp_path)])
+                                    str(tmp_path), "--knob", "tent"])
     assert out.exit_code == 0, out.output
     (png,) = tmp_path.iterdir()
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
@@ -206,25 +223,32 @@ def test_check_plan_says_what_was_chosen_and_the_depfile_lists_the_table(
                                     "--depfile", str(dep), "-q"])
     assert out.exit_code == 0, out.output
     assert str(synthetic_costs) in dep.read_text()
-    manifest = json.loads((tmp_path / "out/s/manifest.json").read_text())
-    assert f'"taps": {choice["value"]}' in json.dumps(manifest)
+    # the pack is the one writing the chosen value gives
+    fixed = tmp_path / "b.sg"
+    fixed.write_text(_scene(str(choice["value"])))
+    out = CliRunner().invoke(main, ["build", str(fixed), "--out", str(tmp_path / "fixed"), "-q"])
+    assert out.exit_code == 0, out.output
+    for src in (tmp_path / "out/s/m").iterdir():
+        assert src.read_bytes() == (tmp_path / "fixed/s/m" / src.name).read_bytes(), src.name
 
 
-@pytest.mark.parametrize("arg, extra, words, col", [
-    ("auto(0.1)", "", None, None),
-    ("auto", "", "needs an error budget", 22),
-    ("auto(2)", "", "outside its range", 27),
-    ("(auto, 1)", "", "`auto` may only be the whole value", 23),
+@pytest.mark.parametrize("arg, words, at", [
+    ("auto(0.1)", None, None),
+    ("auto", "needs an error budget", "auto"),
+    ("auto(2)", "out of range", "2)"),
+    ("auto(auto)", "`auto` may only be the whole value", "auto)"),
 ])
-def test_auto_errors_are_located(synthetic_costs, arg, extra, words, col):
-    text = _scene(arg, extra)
+def test_auto_errors_are_located(synthetic_costs, arg, words, at):
+    text = _scene(arg)
     if words is None:
         _plan(text)
         return
     with pytest.raises(ShadergenError) as e:
         _plan(text)
     d = e.value.diagnostics[0]
-    assert words in d.message and d.span.line == 2 and d.span.col == col, str(e.value)
+    line = text.splitlines()[1]
+    assert words in d.message and d.code in ("E-auto", "E-range") and d.span.line == 2, str(e.value)
+    assert d.span.col == line.index(at, line.index("taps")) + 1, str(e.value)
 
 
 def test_auto_on_a_parameter_that_is_no_quality_knob_is_located():

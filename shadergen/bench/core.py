@@ -22,7 +22,7 @@ from ..render import render_variant
 from ..runners import BackendUnavailable, get_runner
 from ..target import targets as all_targets
 from ..validate import request_for
-from .measure import Timing, bandwidth, pass_bytes, time_pass
+from .measure import Timing, bandwidth, pass_bytes, time_passes
 from .pareto import front
 
 
@@ -141,19 +141,41 @@ def _error(outs: dict, ref: dict, t: Technique) -> dict:
 
 
 def _knobs(t: Technique, knob: str | None) -> list[str]:
+    """The knobs to sweep: the declared ones, then the precision modes (every technique)."""
     if knob is None:
-        return list(t.quality)
-    if knob not in t.quality:
+        return list(t.quality) + [PRECISION]
+    if knob not in t.quality and knob != PRECISION:
         raise fail(f"{t.name} has no quality knob {knob!r}",
-                   hint=("its knobs: " + ", ".join(t.quality)) if t.quality else
-                   "it declares no [quality.*] knob", code="E-knob")
+                   hint="its knobs: " + ", ".join(list(t.quality) + [PRECISION]),
+                   code="E-knob")
     return [knob]
+
+
+# The scene precision modes (docs/precision.md, "Precision modes"), timed as a knob of every
+# technique: "high" is the folded build; "medium" stores inputs and outputs as float16 (the
+# same program: these runners keep float32 textures, so its time is high's and its error is
+# the storage's); "fast" defines SG_FAST (guards off) and adds the target's
+# fast_build_options. The truth is the float64 reference.
+PRECISION = "precision"
+PRECISION_MODES = ("high", "medium", "fast")
+
+
+def _precision_request(req, v: Variant, mode: str):
+    from dataclasses import replace
+    from ..inputs import quantize
+    if mode == "fast":
+        return replace(req, defines=req.defines + ["SG_FAST"], options=req.options + list(
+            v.target.options.get("fast_build_options", [])))
+    if mode == "medium":
+        return replace(req, textures={k: quantize(a, "float16") for k, a in req.textures.items()})
+    return req
 
 
 def bench(cases: list[Case], size=(128, 128), target_names: list[str] | None = None,
           knob: str | None = None, repeat: int = 7, seed: int = 0,
           progress=None) -> BenchResult:
     """Time and measure every case on every target that can run it with a pass timer."""
+    from ..inputs import quantize
     names = target_names or sorted(all_targets())
     runners, skipped, devices, bw = {}, {}, {}, {}
     for n in names:
@@ -173,33 +195,64 @@ def bench(cases: list[Case], size=(128, 128), target_names: list[str] | None = N
         emitting = [n for n in runners if all_targets()[n].emits(t.name)]
         res = CaseResult(case, 0, uniforms=sorted(n for n, p in t.params.items() if p.uniform))
 
-        def timed(n, params, uniform):
+        def request(n, params, uniform):
             v = _variant(case, n, params, uniform)
             req = request_for(v, render_variant(v), inputs, tuple(size))
             res.bytes = pass_bytes(req)
-            return time_pass(runners[n], req, repeat), req
+            return v, req
         for n in emitting:
-            res.folded[n], _ = timed(n, case.params, False)
+            builds = [request(n, case.params, False)[1]] + \
+                ([request(n, case.params, True)[1]] if res.uniforms else [])
+            timed = time_passes(runners[n], builds, repeat)
+            res.folded[n] = timed[0]
             if res.uniforms:
-                res.uniform[n], _ = timed(n, case.params, True)
-        for k in _knobs(t, knob) if t.quality or knob else []:
+                res.uniform[n] = timed[1]
+        for k in _knobs(t, knob):
+            if k == PRECISION:
+                res.sweeps.append(_precision_sweep(case, emitting, runners, inputs, request,
+                                                   repeat))
+                continue
             q = t.quality[k]
             truth_ref = REFERENCES[t.name](inputs, case.params | {k: q.truth})
-            points = []
-            for value in sorted(set(q.values) | {q.truth}):
-                params = case.params | {k: value}
-                p = Point(value, _error(REFERENCES[t.name](inputs, params), truth_ref, t))
-                for n in emitting:
-                    p.time[n], req = timed(n, params, False)
-                    p.error[n] = _error(runners[n].run(req), truth_ref, t)
-                points.append(p)
+            values = sorted(set(q.values) | {q.truth})
+            points = [Point(v, _error(REFERENCES[t.name](inputs, case.params | {k: v}),
+                                      truth_ref, t)) for v in values]
             for n in emitting:
-                marks = front([(p.time[n].median, p.error[n]["max_abs"]) for p in points])
-                for p, on in zip(points, marks):
-                    p.on_front[n] = on
+                reqs = [request(n, case.params | {k: v}, False)[1] for v in values]
+                for p, req, tm in zip(points, reqs, time_passes(runners[n], reqs, repeat)):
+                    p.time[n] = tm
+                    p.error[n] = _error(runners[n].run(req), truth_ref, t)
             res.sweeps.append(Sweep(k, q.truth, case.params[k], points, q.why_default))
+        for s in res.sweeps:
+            for n in emitting:
+                marks = front([(p.time[n].median, p.error[n]["max_abs"]) for p in s.points])
+                for p, on in zip(s.points, marks):
+                    p.on_front[n] = on
         results.append(res)
     for n in names:
         if n in runners and not any(n in c.folded for c in results):
             skipped.setdefault(n, "emits none of these techniques")
     return BenchResult(tuple(size), repeat, devices, bw, results, skipped)
+
+
+def _precision_sweep(case, emitting, runners, inputs, request, repeat) -> Sweep:
+    from ..inputs import quantize
+    t = case.technique
+    ref = REFERENCES[t.name](inputs, case.params)
+    half_in = {k: quantize(a, "float16") for k, a in inputs.items()}
+    half_ref = {k: quantize(a, "float16") for k, a in
+                REFERENCES[t.name](half_in, case.params).items()}
+    points = [Point(m, _error(half_ref if m == "medium" else ref, ref, t))
+              for m in PRECISION_MODES]
+    for n in emitting:
+        v, base = request(n, case.params, False)
+        reqs = [_precision_request(base, v, m) for m in PRECISION_MODES]
+        for p, req, tm in zip(points, reqs, time_passes(runners[n], reqs, repeat)):
+            p.time[n] = tm
+            out = runners[n].run(req)
+            if p.value == "medium":          # stored as float16 too
+                out = {k: quantize(a, "float16") for k, a in out.items()}
+            p.error[n] = _error(out, ref, t)
+    return Sweep(PRECISION, "float64", "high", points,
+                 "high is the default: the only mode validation gates against the "
+                 "specifications (docs/precision.md); fast is measured, not bounded")

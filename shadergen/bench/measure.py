@@ -38,6 +38,30 @@ def time_pass(runner: Runner, req: RunRequest, repeat: int, warmup: int = 2) -> 
     return Timing(float(np.median(samples)) - base, float(q3 - q1), t.method, repeat)
 
 
+ROUNDS = 3          # settings compared are timed in alternating rounds (time_passes)
+
+
+def time_passes(runner: Runner, reqs: list[RunRequest], repeat: int) -> list[Timing]:
+    """Time several passes that are to be compared, in ROUNDS alternating rounds of about
+    repeat / ROUNDS runs each (after a warm-up in the first), pooling each pass's samples:
+    a change of the machine's load during the measurement then hits all of them alike."""
+    per = max(1, -(-repeat // ROUNDS))
+    pooled = [([], []) for _ in reqs]
+    for rnd in range(ROUNDS if repeat > 1 else 1):
+        for req, (samples, empty) in zip(reqs, pooled):
+            t = runner.time_pass(req, per, 2 if rnd == 0 else 0)
+            samples += t.samples
+            empty += t.empty
+            method = t.method
+    out = []
+    for samples, empty in pooled:
+        q1, q3 = np.percentile(samples, [25, 75])
+        base = float(np.median(empty)) if empty else 0.0
+        out.append(Timing(float(np.median(samples)) - base, float(q3 - q1), method,
+                          len(samples)))
+    return out
+
+
 def pass_bytes(req: RunRequest) -> int:
     """What the pass must read and write as the runner stores it: every input texel once
     (RGBA float32: 16 bytes), every output texel once."""

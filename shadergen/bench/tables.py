@@ -8,7 +8,7 @@ from .core import BenchResult, CaseResult
 
 def _v(value) -> str:
     """A setting as the DSL and the cost table spell it (true, 12, 0.5)."""
-    return json.dumps(value)
+    return value if isinstance(value, str) else json.dumps(value)
 
 
 def _ms(x: float) -> str:
