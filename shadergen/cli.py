@@ -632,8 +632,7 @@ def _bench_report(r, plots, as_json):
         click.echo("error: no backend could be timed; nothing was measured", err=True)
         sys.exit(ExitCode.MISSING_BACKEND)
     if as_json:
-        click.echo(json.dumps(r.to_json() | {"plots": {f"{c}.{k}": v for (c, k), v in
-                                                       plots.items()}}, indent=2))
+        click.echo(json.dumps(r.to_json() | {"plots": plots}, indent=2))
     else:
         click.echo(tables.text(r))
 

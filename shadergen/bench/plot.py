@@ -28,9 +28,9 @@ def plot_name(case, knob: str) -> str:
     return f"{case.technique.name}.{where}{knob}.png"
 
 
-def plot(r, folder: Path) -> dict:
+def plot(r, folder: Path) -> list[str]:
     """One PNG per (case, knob): error against time per target, the front joined, the
-    default ringed. Returns (case, knob) -> file name."""
+    default ringed. Returns the file names (plot_name)."""
     if not available():
         raise fail(f"--plot needs matplotlib, which is not installed: {INSTALL}",
                    code="E-plot")
@@ -38,7 +38,7 @@ def plot(r, folder: Path) -> dict:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     folder.mkdir(parents=True, exist_ok=True)
-    out = {}
+    out = []
     for c in r.cases:
         for s in c.sweeps:
             fig, ax = plt.subplots(figsize=(5, 3.4), dpi=100)
@@ -62,7 +62,7 @@ def plot(r, folder: Path) -> dict:
             name = plot_name(c.case, s.knob)
             fig.savefig(folder / name, metadata={"Software": None})
             plt.close(fig)
-            out[c.case.name, s.knob] = name
+            out.append(name)
     return out
 
 

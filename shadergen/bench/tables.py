@@ -73,7 +73,9 @@ def text(r: BenchResult) -> str:
 
 
 def markdown(r: BenchResult, plots: dict | None = None) -> str:
-    """One section per case: the base table, each sweep's table, its plot, its front note."""
+    """One section per case: the base table, each sweep's table, its plot, its front note.
+    `plots`: plot file name (plot.plot_name) -> its link."""
+    from .plot import plot_name
     plots = plots or {}
     out = []
     for c in r.cases:
@@ -86,7 +88,7 @@ def markdown(r: BenchResult, plots: dict | None = None) -> str:
             out += [f"`{s.knob}` against truth {_v(s.truth)} (`*`: on the Pareto front of "
                     f"time and error on that target):", "", _md(_rows_sweep(s, names)), "",
                     _front_note(s, names) + ".", ""]
-            if (c.case.name, s.knob) in plots:
-                out += [f"![{c.case.technique.name} {s.knob}]({plots[c.case.name, s.knob]})",
-                        ""]
+            link = plots.get(plot_name(c.case, s.knob))
+            if link:
+                out += [f"![{c.case.technique.name} {s.knob}]({link})", ""]
     return "\n".join(out).rstrip() + "\n"
