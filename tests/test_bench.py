@@ -21,8 +21,7 @@ from shadergen.errors import ShadergenError
 from shadergen.plan import make_plan
 from shadergen.quality import setting_errors
 from shadergen.runners import runnable_targets
-from shadergen.target import targets
-from shadergen.testing import every_target, not_emitted, runner_for
+from shadergen.testing import every_target, runner_for
 
 TECH = "jitter_disk_blur"
 

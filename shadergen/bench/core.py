@@ -20,6 +20,7 @@ from ..plan import Variant
 from ..reference import REFERENCES
 from ..render import render_variant
 from ..runners import BackendUnavailable, get_runner
+from ..stress.engine import MODES as PRECISION_MODES      # high, medium, fast
 from ..target import targets as all_targets
 from ..validate import request_for
 from .measure import Timing, bandwidth, pass_bytes, time_passes
@@ -157,7 +158,6 @@ def _knobs(t: Technique, knob: str | None) -> list[str]:
 # the storage's); "fast" defines SG_FAST (guards off) and adds the target's
 # fast_build_options. The truth is the float64 reference.
 PRECISION = "precision"
-PRECISION_MODES = ("high", "medium", "fast")
 
 
 def _precision_request(req, v: Variant, mode: str):
@@ -175,7 +175,6 @@ def bench(cases: list[Case], size=(128, 128), target_names: list[str] | None = N
           knob: str | None = None, repeat: int = 7, seed: int = 0,
           progress=None) -> BenchResult:
     """Time and measure every case on every target that can run it with a pass timer."""
-    from ..inputs import quantize
     names = target_names or sorted(all_targets())
     runners, skipped, devices, bw = {}, {}, {}, {}
     for n in names:

@@ -11,6 +11,7 @@ from pathlib import Path
 from ..errors import fail
 
 INSTALL = "pip install 'shadergen[plot]'  (matplotlib)"
+TIME_FLOOR_MS = 1e-3
 
 
 def available() -> bool:
@@ -43,8 +44,10 @@ def plot(r, folder: Path) -> list[str]:
         for s in c.sweeps:
             fig, ax = plt.subplots(figsize=(5, 3.4), dpi=100)
             for n in sorted(s.points[0].time):
-                pts = [(p.time[n].median * 1e3, max(p.error[n]["max_abs"], 1e-9), p)
-                       for p in s.points]
+                # log axes: a time at or below 0 (noise under the empty pass) sits at the
+                # axis' floor
+                pts = [(max(p.time[n].median * 1e3, TIME_FLOOR_MS),
+                        max(p.error[n]["max_abs"], 1e-9), p) for p in s.points]
                 ax.scatter([x for x, _, _ in pts], [y for _, y, _ in pts], label=n, s=18)
                 fr = sorted((x, y) for x, y, p in pts if p.on_front[n])
                 ax.plot([x for x, _ in fr], [y for _, y in fr], lw=1)
@@ -54,6 +57,7 @@ def plot(r, folder: Path) -> list[str]:
                     if p.value == s.default:
                         ax.scatter([x], [y], s=90, facecolors="none", edgecolors="k", lw=0.8)
             ax.set_yscale("log")
+            ax.set_xscale("log")
             ax.set_xlabel(f"pass time, ms ({r.size[0]}x{r.size[1]})")
             ax.set_ylabel(f"max_abs vs {s.knob} = {s.truth}")
             ax.set_title(f"{c.case.technique.name}: {s.knob} (ringed: default)", fontsize=9)
