@@ -20,7 +20,7 @@ from shadergen.dsl import check_source
 from shadergen.errors import ShadergenError
 from shadergen.plan import make_plan
 from shadergen.quality import setting_errors
-from shadergen.runners import runnable_targets
+from shadergen.runners import BackendUnavailable, runnable_targets
 from shadergen.testing import every_target, runner_for
 
 TECH = "jitter_disk_blur"
@@ -42,10 +42,11 @@ def test_front_keeps_exactly_the_points_nothing_beats():
 
 @pytest.mark.parametrize("target", every_target())
 def test_the_copy_probe_moves_the_data_and_the_timer_times_it(target):
-    if target == "cpp":
-        pytest.skip("the cpp runner has no pass timer (docs/bench.md)")
     r = runner_for(target)
-    req = r.copy_request((16, 8))
+    try:
+        req = r.copy_request((16, 8))
+    except BackendUnavailable as e:            # cpp, vulkan: no pass timer (docs/bench.md)
+        pytest.skip(str(e))
     assert np.array_equal(r.run(req)["o"], req.textures["t"])     # really texel in, texel out
     assert pass_bytes(req) == 2 * 16 * 8 * 16
     t = r.time_pass(req, repeat=3, warmup=1)

@@ -126,12 +126,12 @@ class Runner:
     def time_pass(self, req: RunRequest, repeat: int, warmup: int = 2) -> PassTimes:
         """Time `req`'s pass alone, `repeat` times after `warmup` untimed runs
         (shadergen/bench); a runner without a pass timer raises BackendUnavailable."""
-        raise BackendUnavailable(f"the {self.name} runner has no pass timer")
+        raise BackendUnavailable(f"the {self.name} runner has no pass timer (shadergen bench)")
 
     def copy_request(self, size: tuple[int, int]) -> RunRequest:
         """The bandwidth probe: a pass reading one RGBA float32 texture of `size` texel by
         texel and writing it to one RGBA float32 output (2 * w * h * 16 bytes moved)."""
-        raise BackendUnavailable(f"the {self.name} runner has no bandwidth probe")
+        raise BackendUnavailable(f"the {self.name} runner has no pass timer (shadergen bench)")
 
     def subtexel_bits(self) -> int | None:
         """This device's linear-filter precision, measured once (None: float weights)."""
