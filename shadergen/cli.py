@@ -586,7 +586,8 @@ def _with(options):
               help="Write PNG plots of error against time here (needs the plot extra: "
                    "matplotlib).")
 @click.option("--markdown", "markdown_file", type=click.Path(dir_okay=False),
-              help="Write the tables (and plots) between <!-- bench --> markers of this file.")
+              help="Write the tables (and plots) between the <!-- bench:CLASS --> markers of "
+                   "this file (CLASS: --write-costs's, default cpu).")
 @click.option("--write-costs", "device_class",
               help="Merge the measured knob costs into shadergen/costs/CLASS.json (what "
                    "`auto` knobs are resolved with).")
@@ -620,7 +621,8 @@ def bench_cmd(scene_file, scene, techniques_, materials, knob, backends, size, r
     if markdown_file:
         command.write_markdown(r, Path(markdown_file), plots,
                                Path(plot_dir) if plot_dir else None,
-                               "shadergen " + " ".join(sys.argv[1:]))
+                               "shadergen " + " ".join(sys.argv[1:]),
+                               device_class)
         click.echo(f"wrote {markdown_file}", err=True)
 
 

@@ -107,6 +107,22 @@ def test_cli_table_json_and_the_tune_alias():
     assert json.loads(alias.output)["cases"][0]["technique"] == TECH
 
 
+def test_markdown_replaces_only_its_device_classs_section(tmp_path):
+    from shadergen.bench.command import write_markdown
+    r = bench([technique_case("pyramid_downsample")], size=(8, 8), target_names=[_target()],
+              knob="tent", repeat=1)
+    doc = tmp_path / "d.md"
+    doc.write_text("head\n<!-- bench:cpu -->\nSTALE\n<!-- /bench:cpu -->\n"
+                   "<!-- bench:gpu -->\nkept\n<!-- /bench:gpu -->\ntail\n")
+    write_markdown(r, doc, [], None, "shadergen bench ...")
+    text = doc.read_text()
+    assert "STALE" not in text and "kept" in text and text.startswith("head\n")
+    assert "### pyramid_downsample" in text and text.endswith("tail\n")
+    (tmp_path / "none.md").write_text("no markers\n")
+    with pytest.raises(ShadergenError, match="markers"):
+        write_markdown(r, tmp_path / "none.md", [], None, "x")
+
+
 def test_plot_without_matplotlib_says_how_to_get_it(monkeypatch, tmp_path):
     monkeypatch.setattr(plotting, "available", lambda: False)
     out = CliRunner().invoke(main, ["bench", "--technique", TECH, "--plot", str(tmp_path)])
