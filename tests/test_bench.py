@@ -74,7 +74,9 @@ def test_a_sweep_measures_every_setting_against_the_truth():
         assert abs(p.error[name]["max_abs"] - p.algorithmic["max_abs"]) <= tol
     assert by[q.truth].on_front[name]          # the most accurate point is never beaten
     assert s.default == techniques()[TECH].params["taps"].default
-    assert r.bandwidth[name] > 0 and c.bytes == 2 * 32 * 32 * 16 + 32 * 32 * 16
+    from shadergen.bench.measure import TEXEL_BYTES
+    stored = sum(TEXEL_BYTES[i.format] for i in techniques()[TECH].inputs.values())
+    assert r.bandwidth[name] > 0 and c.bytes == 32 * 32 * (stored + 16)
     assert "cpp" in r.skipped and "cpp" not in r.devices   # no pass timer: said, not timed
 
 

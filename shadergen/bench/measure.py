@@ -62,11 +62,16 @@ def time_passes(runner: Runner, reqs: list[RunRequest], repeat: int) -> list[Tim
     return out
 
 
+# Bytes of one RGBA texel in each stored format (RGBA8, RGBA16F, RGBA32F).
+TEXEL_BYTES = {"unorm8": 4, "float16": 8, "float32": 16}
+
+
 def pass_bytes(req: RunRequest) -> int:
-    """What the pass must read and write as the runner stores it: every input texel once
-    (RGBA float32: 16 bytes), every output texel once."""
+    """What the pass must read and write as the runners store it: every input texel once,
+    in its declared format, every output texel once (RGBA float32)."""
     w, h = req.size
-    return sum(a.size * 4 for a in req.textures.values()) + len(req.outputs) * w * h * 16
+    return sum(a.shape[0] * a.shape[1] * TEXEL_BYTES[req.formats.get(n, "float32")]
+               for n, a in req.textures.items()) + len(req.outputs) * w * h * 16
 
 
 def bandwidth(runner: Runner, size: tuple[int, int], repeat: int) -> tuple[float, Timing]:
