@@ -263,10 +263,11 @@ def validate_pack_dir(folder: str | Path, backends: list[str] | None = None,
     return validate_pack(load_pack(Path(folder)), size, backends, seed, devices=devices)
 
 
-def write_report(report: Report, folder: str | Path) -> Path:
-    """report.html + PNGs + report.json into `folder`; returns the HTML's path."""
+def write_report(report: Report, folder: str | Path, bench_plots=None) -> Path:
+    """report.html + a PNG a case + report.json into `folder`; returns the HTML's path.
+    `bench_plots`: a folder of `shadergen bench --plot` PNGs the summary links to."""
     from .report import write_report as write
-    return write(report, folder)
+    return write(report, folder, bench_plots)
 
 
 __all__ = ["BackendUnavailable", "CaseResult", "CompileError", "Metrics", "Pack", "Report",

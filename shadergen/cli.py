@@ -372,6 +372,9 @@ class _Progress:
 @click.option("--json", "as_json", is_flag=True, help="Print the report as JSON.")
 @click.option("--report", "report_dir", type=click.Path(file_okay=False),
               help="Write REPORT/report.html (images, diff heatmaps) and REPORT/report.json.")
+@click.option("--bench-plots", "bench_plots", type=click.Path(file_okay=False),
+              help="Link each case of the --report summary to this folder's `shadergen bench` "
+                   "plots of its technique (e.g. docs/img/bench).")
 @click.option("--device", "device_specs", multiple=True, metavar="TARGET=SPEC",
               help="Device of a backend (repeatable): glsl=[egl][:N], opencl=[platform][:N]; "
                    "default: SHADERGEN_GL_* / SHADERGEN_CL_* variables, then EGL and PoCL.")
@@ -391,8 +394,8 @@ class _Progress:
                    "it stored) against the chained float64 reference (docs/pack.md).")
 @_guard
 def validate(source, scene, backends, materials, techniques_, size, defines, seed, as_json,
-             report_dir, device_specs, progress, require_backends, allow_outside_imports,
-             markdown, jobs, whole_frame):
+             report_dir, bench_plots, device_specs, progress, require_backends,
+             allow_outside_imports, markdown, jobs, whole_frame):
     """Run every backend on identical inputs and diff against the float64 reference.
 
     SOURCE is a .sg file (built in memory) or a pack folder / manifest.json (validates the
@@ -447,7 +450,7 @@ def validate(source, scene, backends, materials, techniques_, size, defines, see
         bar.close()
     if report_dir:
         from .report import write_report
-        page = write_report(report, report_dir)
+        page = write_report(report, report_dir, bench_plots)
         click.echo(f"report: {page}", err=True)
     if as_json:
         click.echo(json.dumps(report.to_json(), indent=2))

@@ -1,10 +1,10 @@
 """A validation report people can look at: report.html + one PNG per case + report.json.
 
 The summary is a triage list: every case's worst error as a fraction of its tolerance on a
-log-scale bar, failures first, with links to the case's benchmark plots (docs/bench.md)
-where they exist. Per case (material slot) one combined image: a row per output (the
-reference, each backend, diff heatmaps of each backend vs the reference and backend vs
-backend) and a row of inputs, with the metrics table and the tolerance's reason. One image a
+log-scale bar, failures first, with links to the technique's benchmark plots (docs/bench.md)
+in the folder `validate --bench-plots` names. Per case (material slot) one combined image: a
+row per output (the reference, each backend, diff heatmaps of each backend vs the reference
+and backend vs backend) and a row of inputs, with the metrics table and the tolerance's reason. One image a
 case keeps the report light (at 64x64 the showcase's was 738 PNGs). Images are shown upright
 (row 0 of the arrays is the bottom row).
 Files are deterministic: same report -> same bytes (no timestamps; PNGs written here with
@@ -188,15 +188,13 @@ def _bar(ratio: float | None) -> str:
             f'</span><i style="left:{tick:.1%}"></i></span> {_fmt(ratio)}</td>')
 
 
-def bench_plots(technique: str, report_folder: Path) -> list[str]:
-    """Links (relative to the report) to the technique's plots in the checkout's
-    docs/img/bench (written by docs/bench.md's command), where there are any."""
-    from .resources import techniques_root
-    plots = techniques_root().parent / "docs" / "img" / "bench"
-    if not plots.is_dir():
+def bench_plots(technique: str, plots: Path | None, report_folder: Path) -> list[str]:
+    """Links (relative to the report) to the technique's `shadergen bench --plot` PNGs in
+    `plots` (plot.plot_name: <technique>.[...].<knob>.png), where there are any."""
+    if plots is None or not Path(plots).is_dir():
         return []
-    return [os.path.relpath(p, report_folder.resolve()).replace(os.sep, "/")
-            for p in sorted(plots.glob(f"{technique}.*.png"))]
+    return [os.path.relpath(p.resolve(), report_folder.resolve()).replace(os.sep, "/")
+            for p in sorted(Path(plots).glob(f"{technique}.*.png"))]
 
 
 _CSS = """
@@ -284,9 +282,9 @@ def _case_html(case: CaseResult, images: dict, anchor: str) -> str:
     return "\n".join(parts)
 
 
-def write_report(report: Report, folder: str | Path) -> Path:
-    """Write folder/report.html, folder/report.json and folder/img/**.png; returns the
-    HTML's path."""
+def write_report(report: Report, folder: str | Path, bench: str | Path | None = None) -> Path:
+    """Write folder/report.html, folder/report.json and folder/img/*.png; returns the
+    HTML's path. `bench`: a folder of bench plots the summary links each case to."""
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
     for stale in (folder / "img").glob("[0-9][0-9][0-9]-*"):    # a previous report's images
@@ -301,7 +299,7 @@ def write_report(report: Report, folder: str | Path) -> Path:
         sections.append(_case_html(case, images, anchor))
         ratio = worst_ratio(case)
         links = " ".join(f'<a href="{html.escape(p)}">{html.escape(p.rsplit(".", 2)[-2])}</a>'
-                         for p in bench_plots(case.technique, folder))
+                         for p in bench_plots(case.technique, bench, folder))
         index.append((case.ok, -(ratio if ratio is not None else -1), i,
                       f'<tr><td>{_status(case.ok)}</td><td class=l><a href="#{anchor}">'
                       f"{html.escape(case.material)}.{html.escape(case.slot)}</a></td>"

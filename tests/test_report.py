@@ -172,19 +172,17 @@ def test_a_new_report_replaces_the_old_images(tmp_path):
     assert (tmp_path / "report.html").is_file()
 
 
-def test_the_summary_links_the_techniques_bench_plots(tmp_path, monkeypatch):
+def test_the_summary_links_the_techniques_bench_plots(tmp_path):
     require_runner("glsl")
-    import shadergen.resources as resources
-    from shadergen.api import validate_file
-    from shadergen.report import write_report
-    checkout = tmp_path / "checkout"
-    plots = checkout / "docs/img/bench"
+    plots = tmp_path / "docs/img/bench"
     plots.mkdir(parents=True)
     (plots / "skin_oily_blinn_phong.precision.png").write_bytes(b"png")
     (plots / "skin_oily_blinn_phong_x.taps.png").write_bytes(b"png")     # another technique
-    report = validate_file(SKIN, size=(8, 8), backends=["glsl"])
-    monkeypatch.setattr(resources, "techniques_root", lambda: checkout / "techniques")
-    page = write_report(report, tmp_path / "r").read_text()
+    out = CliRunner().invoke(main, ["validate", SKIN, "--size", "8x8", "--backend", "glsl",
+                                    "--report", str(tmp_path / "r"), "--bench-plots",
+                                    str(plots)])
+    assert out.exit_code == 0, out.output
+    page = (tmp_path / "r/report.html").read_text()
     row = page.split("<th class=l>bench</th></tr>", 1)[1].split("</tr>", 1)[0]
-    assert 'href="../checkout/docs/img/bench/skin_oily_blinn_phong.precision.png"' in row
+    assert 'href="../docs/img/bench/skin_oily_blinn_phong.precision.png"' in row
     assert "skin_oily_blinn_phong_x" not in row and "bar" in row
