@@ -3,7 +3,6 @@ from __future__ import annotations
 
 import functools
 import json
-import math
 import sys
 import traceback
 from pathlib import Path
