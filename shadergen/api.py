@@ -234,10 +234,12 @@ class Built:
 
 
 def build_deps(source: str, plan: Plan, prog) -> list[str]:
-    """Every file a build read: the scene, its imports, the templates and declarations."""
+    """Every file a build read: the scene, its imports, the templates and declarations, and
+    the cost table `auto` knobs were resolved from."""
     from .render import template_files
     return sorted(set(prog.sources) | {source} |
-                  {str(p) for v in plan.variants for p in template_files(v)})
+                  {str(p) for v in plan.variants for p in template_files(v)} |
+                  ({str(plan.cost_table)} if plan.cost_table else set()))
 
 
 def build_scene(source: str | Path, out_dir: str | Path = "out", *, output=None,
@@ -339,10 +341,11 @@ def validate_pack_dir(folder: str | Path, backends: list[str] | None = None,
     return validate_pack(load_pack(Path(folder)), size, backends, seed, devices=devices)
 
 
-def write_report(report: Report, folder: str | Path) -> Path:
-    """report.html + PNGs + report.json into `folder`; returns the HTML's path."""
+def write_report(report: Report, folder: str | Path, bench_plots=None) -> Path:
+    """report.html + a PNG a case + report.json into `folder`; returns the HTML's path.
+    `bench_plots`: a folder of `shadergen bench --plot` PNGs the summary links to."""
     from .report import write_report as write
-    return write(report, folder)
+    return write(report, folder, bench_plots)
 
 
 __all__ = ["BackendUnavailable", "CaseResult", "CompileError", "Metrics", "Pack", "Report",
