@@ -76,6 +76,7 @@ def test_the_driver_calls_the_target_s_check_and_reports_its_verdict(monkeypatch
     assert r == StrictResult(name, "what", False, "planted log") and seen == [(name, "comp")]
 
 
+@pytest.mark.slow   # ~30 s: every program of the showcase through every strict front end
 def test_the_whole_showcase_pack_passes(tmp_path):
     r = CliRunner().invoke(main, ["build", str(EXAMPLES / "showcase.sg"), "--out",
                                   str(tmp_path)], catch_exceptions=False)
