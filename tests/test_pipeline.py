@@ -4,6 +4,7 @@ template or a technique.toml changes."""
 from __future__ import annotations
 
 import fcntl
+import json
 import os
 import re
 import shutil
@@ -123,6 +124,15 @@ def test_the_ninja_example(tmp_path):
                  "target.toml"):
         assert name in deps, deps
     assert not (tmp_path / "pack" / "skin" / "manifest.json.d").exists()   # ninja took it
+    assert_spirv(tmp_path / "pack" / "skin")
+
+
+def assert_spirv(pack: Path) -> None:
+    """The scene targets vulkan: the same build step put each program's SPIR-V in the pack
+    (glslangValidator; without it that build fails with E-binary-tool, exit 3)."""
+    manifest = json.loads((pack / "manifest.json").read_text())
+    spv = [v["binary"]["file"] for v in manifest["variants"] if v.get("binary")]
+    assert spv and all((pack / f).read_bytes()[:4] == b"\x03\x02\x23\x07" for f in spv)
 
 
 def test_the_cmake_example(tmp_path):
@@ -141,3 +151,4 @@ def test_the_cmake_example(tmp_path):
         lambda out: "shadergen: pack skin" in out, restat=bool(gen))
     assert "shadergen: pack skin" in first
     assert "shadergen: pack skin" not in again
+    assert_spirv(tmp_path / "build" / "pack" / "skin")
