@@ -70,10 +70,6 @@ class Frame:
     culled: list[tuple[str, str]]         # (pass id, why)
 
     @property
-    def externals(self) -> list[Resource]:
-        return [r for r in self.resources.values() if r.producer is None]
-
-    @property
     def size_multiple(self) -> int:
         """What the frame's width and height must be multiples of, so that every resource's
         size is exactly its scale of them (the pyramid's 1/8 level: 8)."""
@@ -107,7 +103,7 @@ def build_frame(scene: ir.Scene) -> Frame | None:
     if not scene.outputs:
         return None
     passes = _instances(scene)
-    providers: dict[tuple[str, str], list[tuple[Pass, str]]] = {}
+    providers: dict[tuple[str, str], list[str]] = {}     # (material, kind) -> resources
     for p in passes:
         for o in p.technique.outputs.values():
             p.writes[o.name] = f"{p.id}.{o.name}"
@@ -116,13 +112,18 @@ def build_frame(scene: ir.Scene) -> Frame | None:
                     p.writes[o.name])
     resources: dict[str, Resource] = {}
     by_id = {p.id: p for p in passes}
-    order = _order(passes, providers)
+    # each input of each pass: (input, kind, the resource feeding it or None: external)
     wiring = {p.id: [(i, kind, src) for i in p.technique.inputs.values()
-                     for kind, src in [_source(p, i, providers)]] for p in order}
+                     for kind, src in [_source(p, i, providers)]] for p in passes}
+    readers: dict[str, list] = {}        # pass id -> (reading pass, its input)
+    for q in passes:
+        for i, _, src in wiring[q.id]:
+            if src:
+                readers.setdefault(_writer(src), []).append((q, i))
+    order = _order(passes, wiring)
     for p in reversed(order):            # readers first: a pass runs at the size they read
         if p.technique.repeat == 1:      # it at (when they agree; else _check_read says so)
-            wants = {q.scale * i.scale for q in order for i, _, src in wiring[q.id]
-                     if src and src.rsplit(".", 1)[0] == p.id}
+            wants = {q.scale * i.scale for q, i in readers.get(p.id, [])}
             if len(wants) == 1:
                 p.scale = wants.pop()
     for p in order:                      # producers first: their scales are known
@@ -148,6 +149,11 @@ def build_frame(scene: ir.Scene) -> Frame | None:
     live = {r for p in kept for r in list(p.reads.values()) + list(p.writes.values())}
     return Frame(kept, {n: r for n, r in resources.items() if n in live}, list(scene.outputs),
                  culled)
+
+
+def _writer(resource: str) -> str:
+    """The pass that writes a produced resource ("<pass id>.<output>")."""
+    return resource.rsplit(".", 1)[0]
 
 
 def _source(p: Pass, i, providers) -> tuple[str, str | None]:
@@ -176,11 +182,9 @@ def _check_read(p: Pass, i, r: Resource, want: float) -> None:
                    hint="two readers of one resource must agree on its size")
 
 
-def _order(passes: list[Pass], providers) -> list[Pass]:
+def _order(passes: list[Pass], wiring: dict) -> list[Pass]:
     """Passes with every producer they read before them; a cycle is an error."""
-    deps = {p.id: {src.rsplit(".", 1)[0] for i in p.technique.inputs.values()
-                   for _, src in [_source(p, i, providers)] if src}
-            for p in passes}
+    deps = {p.id: {_writer(src) for _, _, src in wiring[p.id] if src} for p in passes}
     by_id, done, out, stack = {p.id: p for p in passes}, set(), [], []
 
     def visit(pid: str) -> None:
