@@ -105,6 +105,12 @@ def _entries(pack: Pack) -> dict[tuple[str, str, str], PackEntry]:
     return {(e.variant.material, e.variant.slot, e.variant.target.name): e for e in pack.entries}
 
 
+def _any_target(entries: dict) -> dict[tuple[str, str], PackEntry]:
+    """(material, slot) -> one target's entry: what the reference and the declarations read
+    (the same technique and parameters on every target)."""
+    return {(m, s): e for (m, s, _), e in entries.items()}
+
+
 def _run_reference(entry: PackEntry, inputs: dict) -> dict[str, np.ndarray]:
     t = entry.variant.technique
     return REFERENCES[t.name](inputs, param_values(entry.variant))
@@ -124,7 +130,7 @@ def run_chain(frame: dict, entries: dict, target: str | None, externals: dict,
     values) every pass reads those instead of this chain's own (the isolated runs)."""
     formats = {r["name"]: r["format"] for r in frame["resources"]}
     stored, raw = dict(externals), {}
-    any_target = {(m, s): e for (m, s, _), e in entries.items()}
+    any_target = _any_target(entries)
     for p in frame["passes"]:
         key = (p["material"], p["slot"])
         entry = any_target[key] if target is None else entries[key + (target,)]
@@ -168,12 +174,10 @@ def validate_frame(pack: Pack, size: tuple[int, int] | None = None,
     externals = external_inputs(frame, size, seed)
     ref_raw, ref_stored = run_chain(frame, entries, None, externals, size)
     producers = {r["name"]: r["producer"] for r in frame["resources"]}
-    results = []
+    any_target, results = _any_target(entries), []
     for p in frame["passes"]:
         t = cat[p["technique"]]
-        gain = t.tolerance.gain(param_values(entries[next(k for k in entries
-                                                          if k[:2] == (p["material"], p["slot"]))]
-                                             .variant))
+        gain = t.tolerance.gain(param_values(any_target[p["material"], p["slot"]].variant))
         for o, r in p["writes"].items():
             results.append(ResourceResult(r, p["id"], t.name,
                                           _tolerance(t.tolerance.max_abs, pack.error_budget),
@@ -181,8 +185,8 @@ def validate_frame(pack: Pack, size: tuple[int, int] | None = None,
     report = FrameReport(pack.scene, size, {o["name"]: o["resource"] for o in frame["outputs"]},
                          results, {}, seed=seed)
     report.images["reference"] = ref_raw
-    planned = sorted({e.variant.target.name for e in pack.entries})
-    for target in [t for t in planned if targets is None or t in targets]:
+    planned = {e.variant.target.name: e.variant.target for e in pack.entries}
+    for target in [t for t in sorted(planned) if targets is None or t in targets]:
         missing = [p["id"] for p in frame["passes"]
                    if (p["material"], p["slot"], target) not in entries]
         if missing:
@@ -190,8 +194,7 @@ def validate_frame(pack: Pack, size: tuple[int, int] | None = None,
                                        f"{', '.join(missing)}")
             continue
         try:
-            runner = get_runner(entries[next(iter(k for k in entries if k[2] == target))]
-                                .variant.target.runner, (devices or {}).get(target))
+            runner = get_runner(planned[target].runner, (devices or {}).get(target))
         except BackendUnavailable as err:
             report.backends[target] = f"skipped: {err}"
             continue
