@@ -67,28 +67,26 @@ def write_text(path: str | Path, text: str) -> Path:
         raise PermissionError(13, "the file is read-only", str(path))
     path.parent.mkdir(parents=True, exist_ok=True)
     mode = path.stat().st_mode & 0o7777 if path.exists() else 0o666 & ~_umask()
-    import tempfile
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.")
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as f:
-            f.write(text)
-        os.chmod(tmp, mode)
-        os.replace(tmp, path)
-    except BaseException:
-        os.unlink(tmp)
-        raise
-    return path
+    return _replace(path, text.encode("utf-8"), mode)
 
 
 def write_bytes(path: str | Path, data: bytes) -> Path:
     """Create or replace a file atomically with data (a cache entry: no mode kept)."""
-    import tempfile
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
+    return _replace(path, data, None)
+
+
+def _replace(path: Path, data: bytes, mode: int | None) -> Path:
+    """Write data to a temporary file beside path, then rename it over path (a reader sees
+    the old file or the new one, never a part); the temporary is removed on any failure."""
+    import tempfile
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.")
     try:
         with os.fdopen(fd, "wb") as f:
             f.write(data)
+        if mode is not None:
+            os.chmod(tmp, mode)
         os.replace(tmp, path)
     except BaseException:
         os.unlink(tmp)
