@@ -31,7 +31,7 @@ import subprocess
 import tempfile
 from pathlib import Path
 
-from .runners.base import BackendUnavailable, CompileError
+from .backend_errors import BackendUnavailable, CompileError
 
 
 class ToolMissing(BackendUnavailable):

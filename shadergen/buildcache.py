@@ -34,7 +34,9 @@ from .atomic import Identity, Written, scan, write_if_changed, write_text
 # What a source is made from: the engine's Python, and the templates and declarations of
 # the technique and target folders (their .py files, references, inputs, runners and tests,
 # make no source).
-_ENGINE, _DATA = (".py",), (".j2", ".toml")
+# A target's interface.py makes its programs' manifest records (bindings.interface), which a
+# rebuild reuses (incremental.ReusedEntry.manifest_record).
+_ENGINE, _DATA = (".py",), (".j2", ".toml", "interface.py")
 
 
 def cache_dir() -> Path:
@@ -107,8 +109,10 @@ class Record:
         try:
             self.variants: dict[str, list] = dict(data["variants"])
             self.files: dict[str, list] = dict(data["files"])
+            # key -> [start, end] of its record in the manifest.json it wrote (pack.manifest_text)
+            self.spans: dict[str, list] = dict(data.get("spans", {}))
         except (KeyError, TypeError, ValueError):
-            self.variants, self.files = {}, {}
+            self.variants, self.files, self.spans = {}, {}, {}
 
     def reusable(self, key: str, file: str) -> tuple[str, Identity] | None:
         """(sha256, identity of the file) recorded for key at `file`, if any."""
@@ -118,9 +122,11 @@ class Record:
             return hit[1], tuple(ident)
         return None
 
-    def save(self, keys: dict[str, tuple[str, str]], written: Written) -> None:
-        """keys: variant key -> (file, sha256); the files' identities as written."""
-        _save(self.path, {"variants": keys, "files": written.identities})
+    def save(self, keys: dict[str, tuple[str, str]], written: Written,
+             spans: dict[str, tuple[int, int]]) -> None:
+        """keys: variant key -> (file, sha256); the files' identities as written; spans:
+        key -> where its record lies in the manifest written."""
+        _save(self.path, {"variants": keys, "files": written.identities, "spans": spans})
 
 
 # --- whole builds --------------------------------------------------------------------------

@@ -10,7 +10,7 @@ from pathlib import Path
 from . import binaries
 from .atomic import Identity, Reuse, Written, read_with_identity
 from .buildcache import Record, generator_fingerprint, variant_key
-from .pack import PackEntry, build_pack, write_pack_files
+from .pack import PackEntry, build_pack, manifest_text, write_pack_files
 from .plan import Plan, Variant
 
 
@@ -21,10 +21,15 @@ class ReusedEntry(PackEntry):
     build wrote, while that file is still the inode recorded."""
 
     def __init__(self, variant: Variant, sha256: str, ident: Identity, folder: Path,
-                 binary_ident: Identity | None):
+                 binary_ident: Identity | None, record: str | None = None):
         self.variant, self._sha256, self._ident, self._source = variant, sha256, ident, None
         self.shipped_binary, self._compiled = None, None
-        self._folder, self._binary_ident = folder, binary_ident
+        self._folder, self._binary_ident, self._record = folder, binary_ident, record
+
+    def manifest_record(self) -> str:
+        """The record the last build wrote for the same key (the generator's fingerprint,
+        interface.py included, and the variant: the same record), else made again."""
+        return self._record if self._record is not None else super().manifest_record()
 
     @property
     def sha256(self) -> str:
@@ -63,6 +68,7 @@ def write_plan(plan: Plan, dest: Path, depfile: Path | None = None, jobs: int = 
     hits = [record.reusable(k, v.file) for k, v in zip(vkeys, plan.variants)]
     todo = [v for v, hit in zip(plan.variants, hits) if hit is None]
     sources, at = iter(render_all(todo, jobs)), iter(range(len(vkeys)))
+    old_manifest = _recorded_manifest(record, record_folder) if any(hits) else None
 
     def entry(v: Variant) -> PackEntry:
         i = next(at)
@@ -70,15 +76,42 @@ def write_plan(plan: Plan, dest: Path, depfile: Path | None = None, jobs: int = 
             bfile = binaries.file_for(v)
             bident = record.files.get(bfile) if bfile else None
             e = ReusedEntry(v, *hits[i], record_folder,
-                            tuple(bident) if isinstance(bident, list) else None)
+                            tuple(bident) if isinstance(bident, list) else None,
+                            _record_in(old_manifest, record.spans.get(vkeys[i]),
+                                       v.file, hits[i][0]))
         else:
             e = PackEntry(v, next(sources))
         keys[vkeys[i]] = (v.file, e.sha256)
         return e
     pack = build_pack(plan, entry)
-    written = write_pack_files(pack, dest, depfile)
-    record.save(keys, written)
+    text, spans = manifest_text(pack)
+    written = write_pack_files(pack, dest, depfile, text.encode(), record.files)
+    record.save(keys, written, {k: s for k, s in zip(vkeys, spans)})
     return written
+
+
+def _recorded_manifest(record: Record, folder: Path) -> str | None:
+    """The manifest the last build wrote into folder, if it is still that very file."""
+    got = read_with_identity(folder / "manifest.json")
+    want = record.files.get("manifest.json")
+    if got is None or not isinstance(want, list) or list(got[1]) != want:
+        return None
+    try:
+        return got[0].decode("ascii")         # jsonfmt writes ASCII only
+    except UnicodeDecodeError:
+        return None
+
+
+def _record_in(manifest: str | None, span, file: str, sha256: str) -> str | None:
+    """A variant's record in that manifest at span, if it is one and names file and
+    sha256 (anything else: it is made again)."""
+    if manifest is None or not (isinstance(span, list) and len(span) == 2 and
+                                all(type(x) is int for x in span)):
+        return None
+    r = manifest[span[0]:span[1]]
+    ok = r.startswith("{") and r.endswith("}") and f'"file": "{file}"' in r and \
+        f'"sha256": "{sha256}"' in r
+    return r if ok else None
 
 
 # Below this many variants a pool costs more than it saves.

@@ -10,10 +10,25 @@ _WORDS = {True: "true", False: "false", None: "null"}
 _INF = float("inf")
 
 
+class Encoded(list):
+    """A list whose items are already encoded (each as `_encode(item, indent)` wrote it),
+    spliced in as they are: a pack's manifest reuses the variant records of the last build
+    (shadergen.incremental). Only valid at the indent its items were encoded for."""
+
+    def __init__(self, items, indent: str):
+        super().__init__(items)
+        self.indent = indent
+
+
 def _encode(o, ind: str) -> str:
     t = type(o)
     if t is str:
         return _string(o)
+    if t is Encoded:
+        inner = ind + "  "
+        if inner != o.indent:
+            raise ValueError("Encoded items spliced at another indent than theirs")
+        return "[" + ",".join([inner + x for x in o]) + ind + "]" if o else "[]"
     if t is dict:
         if not o:
             return "{}"
@@ -37,3 +52,8 @@ def _encode(o, ind: str) -> str:
 def dumps(obj) -> str:
     """json.dumps(obj, indent=2, sort_keys=True) (string keys, as a manifest has)."""
     return _encode(obj, "\n")
+
+
+def item_at(obj, indent: str) -> str:
+    """How dumps spells obj as an item of a list at `indent` (for Encoded)."""
+    return _encode(obj, indent)

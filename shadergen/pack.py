@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from . import __version__, binaries, ir, jsonfmt
-from .atomic import Reuse, Written, write_folder, write_if_changed
+from .atomic import Reuse, Written, scan, write_folder, write_if_changed
 from .bindings import interface
 from .catalog import techniques
 from .errors import fail
@@ -57,6 +57,10 @@ class PackEntry:
     def file_spec(self) -> bytes | Reuse:
         """What write_pack writes for it (atomic.write_folder's spelling)."""
         return self.source.encode()
+
+    def manifest_record(self) -> str:
+        """Its record in the manifest's "variants", as the manifest spells it."""
+        return jsonfmt.item_at(_variant_json(self), VARIANT_INDENT)
 
     def binary_spec(self) -> bytes | Reuse:
         """What write_pack writes for its compiled form (see binary; a missing tool or a
@@ -112,7 +116,8 @@ class Pack:
         return {path: binaries.compile_source(t, text, "vert")
                 for t, path, text in self._compiled_support()}
 
-    def manifest(self) -> dict:
+    def manifest(self, variants: list | None = None) -> dict:
+        """The manifest; `variants` its records if already made (jsonfmt.Encoded)."""
         m = {
             "schema": SCHEMA, "generator": f"shadergen {__version__}",
             "scene": self.scene, "source": self.source_file,
@@ -120,7 +125,8 @@ class Pack:
             "targets": sorted({e.variant.target.name for e in self.entries}),
             "conventions": CONVENTIONS,
             "support": sorted(self.support) + sorted(self.support_binary_files()),
-            "variants": [_variant_json(e) for e in self.entries],
+            "variants": [_variant_json(e) for e in self.entries] if variants is None
+            else variants,
         }
         if self.frame is not None:
             m["frame"] = self.frame
@@ -199,17 +205,43 @@ def _foreign_files(folder: Path, manifest: dict, ignore: frozenset[str]) -> list
                   if (rel := (Path(d) / f).relative_to(folder).as_posix()) not in named)
 
 
+# Where jsonfmt.dumps writes each record of the manifest's top-level "variants" list.
+VARIANT_INDENT = "\n    "
+_VARIANTS_AT = '\n  "variants": ['
+
+
+def manifest_text(pack: Pack) -> tuple[str, list[tuple[int, int]]]:
+    """The manifest as written, and where in it each entry's record lies (so the next build
+    can splice an unchanged variant's record back instead of encoding it again)."""
+    records = [e.manifest_record() for e in pack.entries]
+    text = jsonfmt.dumps(pack.manifest(jsonfmt.Encoded(records, VARIANT_INDENT))) + "\n"
+    at, spans = text.index(_VARIANTS_AT) + len(_VARIANTS_AT), []
+    for r in records:
+        at += len(VARIANT_INDENT)
+        spans.append((at, at + len(r)))
+        at += len(r) + 1                  # the comma
+    return text, spans
+
+
 def manifest_bytes(pack: Pack) -> bytes:
-    return (jsonfmt.dumps(pack.manifest()) + "\n").encode()
+    return manifest_text(pack)[0].encode()
 
 
-def check_replaceable(dest: Path, ignore: frozenset[str] = frozenset()) -> None:
+def check_replaceable(dest: Path, ignore: frozenset[str] = frozenset(),
+                      known: dict | None = None) -> None:
     """What dest holds is replaced only if it is empty or a shadergen pack holding nothing
     but its own files (and `ignore`, a depfile written into it): a build never deletes a
-    user's folder or a user's file put in a pack folder (E-not-a-pack, exit 2)."""
+    user's folder or a user's file put in a pack folder (E-not-a-pack, exit 2). `known`:
+    the identities of the files the last build wrote there (buildcache.Record.files); a
+    folder holding exactly those inodes is that pack, and its manifest is not read again."""
     real = dest.resolve() if dest.is_symlink() else dest
     if not real.exists() or (real.is_dir() and not any(real.iterdir())):
         return
+    if known and "manifest.json" in known and real.is_dir():
+        now = scan(real)
+        if now is not None and set(now) - ignore == set(known) and \
+                all(list(now[k]) == v for k, v in known.items()):
+            return
     m = _manifest_of(real) if real.is_dir() else None
     if m is None:
         raise fail(f"{dest} exists and is not a shadergen pack: refusing to replace it",
@@ -224,20 +256,22 @@ def check_replaceable(dest: Path, ignore: frozenset[str] = frozenset()) -> None:
                         "them), or delete them yourself", code="E-not-a-pack")
 
 
-def write_pack_files(pack: Pack, dest: Path, depfile: Path | None = None) -> Written:
+def write_pack_files(pack: Pack, dest: Path, depfile: Path | None = None,
+                     manifest: bytes | None = None, known: dict | None = None) -> Written:
     """Write the pack into dest (a folder) by atomic.write_folder's protocol: dest is always
     the old or the new pack, whole; files whose bytes did not change keep their inode and
     mtime, and a rebuild that changes nothing writes nothing (a depfile that will be
-    written inside the folder afterwards does not count)."""
+    written inside the folder afterwards does not count). `manifest`: its bytes if made
+    already (manifest_text); `known`: as check_replaceable."""
     dest = Path(dest)
-    check_replaceable(dest, inside(depfile, dest))
+    check_replaceable(dest, inside(depfile, dest), known)
     files = {e.variant.file: e.file_spec() for e in pack.entries}
     for e in pack.entries:              # compiled forms (target.toml [binary]: SPIR-V)
         if binaries.declared(e.variant.target):
             files[binaries.file_for(e.variant)] = e.binary_spec()
     files.update((path, text.encode()) for path, text in pack.support.items())
     files.update(_built(pack.support_binaries, "the full-screen vertex program", None))
-    files["manifest.json"] = manifest_bytes(pack)
+    files["manifest.json"] = manifest_bytes(pack) if manifest is None else manifest
     return write_folder(dest, files, inside(depfile, dest))
 
 
@@ -260,7 +294,7 @@ def _built(compile_, what: str, span):
     """compile_() for writing a pack: a missing tool is exit 3, a rejected source (generated,
     so a shadergen bug) exit 70, each with the tool's words."""
     from .errors import ExitCode
-    from .runners.base import BackendUnavailable, CompileError
+    from .backend_errors import BackendUnavailable, CompileError
     try:
         return compile_()
     except BackendUnavailable as err:

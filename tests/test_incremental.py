@@ -94,6 +94,32 @@ def test_one_changed_material_rewrites_only_its_files_and_the_manifest(tmp_path,
     assert files(clean / "many") == files(out / "many")
 
 
+def test_unchanged_variants_records_are_spliced_from_the_last_manifest(tmp_path, monkeypatch):
+    """The manifest records of unchanged variants are the last build's bytes, not encoded
+    again (pack.manifest_text, incremental._record_in); a manifest edited since is not
+    trusted, and either way the pack is what a clean build writes."""
+    from shadergen import pack
+    scene, out = tmp_path / "s.sg", tmp_path / "out"
+    scene.write_text(many_materials(6))
+    build(scene, "--out", out)
+    made, real = [], pack._variant_json
+    monkeypatch.setattr(pack, "_variant_json", lambda e: made.append(e.variant.file) or real(e))
+    scene.write_text(many_materials(6, bump=3))
+    build(scene, "--out", out)
+    assert sorted(made) == ["m3/specular.cl", "m3/specular.es.frag", "m3/specular.frag"]
+    m = out / "many" / "manifest.json"
+    text = m.read_text()
+    m.unlink()
+    m.write_text(text.replace('"m1"', '"m1" '))      # a new inode, other bytes
+    made.clear()
+    scene.write_text(many_materials(6, bump=4))
+    build(scene, "--out", out)
+    assert len(made) == 18                             # nothing spliced from that file
+    monkeypatch.setenv("SHADERGEN_CACHE_DIR", str(tmp_path / "other-cache"))
+    build(scene, "--out", tmp_path / "clean")
+    assert files(tmp_path / "clean" / "many") == files(out / "many")
+
+
 def test_a_template_edit_rerenders_and_an_edited_pack_file_is_restored(tmp_path):
     scene, out = tmp_path / "s.sg", tmp_path / "out"
     scene.write_text((EXAMPLES / "skin.sg").read_text())
