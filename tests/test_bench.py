@@ -45,7 +45,7 @@ def test_the_copy_probe_moves_the_data_and_the_timer_times_it(target):
     r = runner_for(target)
     try:
         req = r.copy_request((16, 8))
-    except BackendUnavailable as e:            # cpp, vulkan: no pass timer (docs/bench.md)
+    except BackendUnavailable as e:            # cpp: no pass timer (docs/bench.md)
         pytest.skip(str(e))
     assert np.array_equal(r.run(req)["o"], req.textures["t"])     # really texel in, texel out
     assert pass_bytes(req) == 2 * 16 * 8 * 16
@@ -53,7 +53,7 @@ def test_the_copy_probe_moves_the_data_and_the_timer_times_it(target):
     assert len(t.samples) == 3 and all(s > 0 for s in t.samples)
     # a CPU driver is timed against an empty pass, a GPU by its own clock
     assert (t.method, len(t.empty)) in (("wall-minus-empty", 3), ("timer-query", 0),
-                                        ("profiling-events", 0))
+                                        ("profiling-events", 0), ("timestamps", 0))
 
 
 def test_a_sweep_measures_every_setting_against_the_truth():

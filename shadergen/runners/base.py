@@ -135,8 +135,9 @@ class PassTimes:
 
     `method` says how: "wall-minus-empty" (CPU drivers: draw/dispatch + finish, wall clock;
     `empty` holds the same for an empty pass of the same size and outputs, whose median the
-    benchmark subtracts), "timer-query" (GL TIME_ELAPSED) or "profiling-events" (OpenCL
-    event start/end), where `empty` is empty: the device clock times the shader alone."""
+    benchmark subtracts), "timer-query" (GL TIME_ELAPSED), "profiling-events" (OpenCL event
+    start/end) or "timestamps" (Vulkan vkCmdWriteTimestamp around the pass), where `empty`
+    is empty: the device clock times the shader alone."""
     samples: list[float]
     empty: list[float]
     method: str

@@ -28,8 +28,8 @@ from __future__ import annotations
 import struct
 import numpy as np
 
-from shadergen.runners.base import (PROBE_N, BackendUnavailable, CompileError, Runner,
-                                    RunRequest, env_index, parse_device, with_defines)
+from shadergen.runners.base import (PROBE_N, BackendUnavailable, CompileError, PassTimes,
+                                    Runner, RunRequest, env_index, parse_device, with_defines)
 from shadergen.targets.vulkan.spirv import reflect
 
 TARGET = "vulkan"   # the target whose [binary] compiles what comes without a module
@@ -75,6 +75,34 @@ def block_bytes(block: dict, size: int, values: dict[str, tuple[str, object]]) -
         items = list(value) if n > 1 else [int(bool(value))] if type_ == "bool" else [value]
         struct.pack_into(f"<{n}{fmt}", data, block["members"][name], *items)
     return bytes(data)
+
+
+# The bandwidth probe (Runner.copy_request): texel in, texel out.
+_COPY = """#version 450 core
+layout(set = 0, binding = 0) uniform sampler2D t;
+layout(location = 0) out vec4 sg_frag_o;
+void main() { sg_frag_o = texelFetch(t, ivec2(gl_FragCoord.xy), 0); }
+"""
+
+
+def _empty_request(req: RunRequest, info: dict) -> RunRequest:
+    """A pass of `req`'s size, stage and outputs writing 0 to each: what a pass costs without
+    a shader (subtracted from the pass's wall time on a CPU device)."""
+    outs = list(req.outputs)
+    if info["stage"] == "comp":
+        lx, ly, _ = info["local_size"] or (1, 1, 1)
+        decl = "".join(f"layout(set = 0, binding = {i}, rgba32f) writeonly uniform image2D "
+                       f"sg_img_{o};\n" for i, o in enumerate(outs))
+        body = "".join(f" imageStore(sg_img_{o}, p, vec4(0.0));" for o in outs)
+        src = (f"#version 450 core\nlayout(local_size_x = {lx}, local_size_y = {ly}) in;\n"
+               f"{decl}void main() {{ ivec2 p = ivec2(gl_GlobalInvocationID.xy);"
+               f" if (any(greaterThanEqual(p, ivec2({req.size[0]}, {req.size[1]})))) return;"
+               f"{body} }}\n")
+        return RunRequest(src, "main", req.size, {}, {}, outputs=outs, stage="comp")
+    decl = "".join(f"layout(location = {i}) out vec4 sg_frag_{o};\n" for i, o in enumerate(outs))
+    body = "".join(f" sg_frag_{o} = vec4(0.0);" for o in outs)
+    return RunRequest(f"#version 450 core\n{decl}void main() {{{body} }}\n", "main", req.size,
+                      {}, {}, outputs=outs, stage="frag")
 
 
 class VulkanRunner(Runner):
@@ -263,6 +291,52 @@ class VulkanRunner(Runner):
         return _compile(with_defines(req.source, req.defines), stage, req.entry)
 
     def run(self, req: RunRequest) -> dict[str, np.ndarray]:
+        free: list = []
+        try:
+            return self._run(req, *self._checked(req), free)
+        finally:
+            self.vk.vkDeviceWaitIdle(self.device)
+            for f in reversed(free):
+                f()
+
+    @property
+    def on_cpu(self) -> bool:
+        """Whether the device runs shaders on the CPU (lavapipe): timed on the wall clock."""
+        return self.props.deviceType == self.vk.VK_PHYSICAL_DEVICE_TYPE_CPU
+
+    def copy_request(self, size: tuple[int, int]) -> RunRequest:
+        w, h = size
+        texels = np.arange(w * h * 4, dtype=np.float32).reshape(h, w, 4) / (w * h * 4)
+        return RunRequest(_COPY, "main", size, {"t": texels}, {"t": "nearest"},
+                          outputs=["o"], stage="frag")
+
+    def time_pass(self, req: RunRequest, repeat: int, warmup: int = 2) -> PassTimes:
+        """The pass alone, submitted again and again after one upload: on a CPU device the
+        wall time of submit + wait, interleaved with an empty pass of the same size and
+        outputs (as the GL runner on llvmpipe); on a GPU the device's timestamps around it."""
+        cpu, free = self.on_cpu, []
+        try:
+            code, info = self._checked(req)
+            runs = [self._run(req, code, info, free, timer="wall" if cpu else "timestamps")]
+            if cpu:
+                empty = _empty_request(req, info)
+                runs.append(self._run(empty, *self._checked(empty), free, timer="wall"))
+            for _ in range(warmup):
+                for once in runs:
+                    once()
+            samples, empties = [], []
+            for _ in range(repeat):        # interleaved: a load change hits both alike
+                samples.append(runs[0]())
+                if cpu:
+                    empties.append(runs[1]())
+            return PassTimes(samples, empties, "wall-minus-empty" if cpu else "timestamps")
+        finally:
+            self.vk.vkDeviceWaitIdle(self.device)
+            for f in reversed(free):
+                f()
+
+    def _checked(self, req: RunRequest) -> tuple[bytes, dict]:
+        """The module to run for `req` and what it declares; CompileError if it cannot."""
         code = self._module_for(req)
         try:
             info = reflect(code)
@@ -276,15 +350,12 @@ class VulkanRunner(Runner):
         if any(req.filters.get(n) == "linear" for n in req.textures) and not self.linear_ok:
             raise CompileError(f"{self.props.deviceName} cannot filter R32G32B32A32_SFLOAT "
                                f"linearly (VK_FORMAT_FEATURE_SAMPLED_IMAGE_FILTER_LINEAR_BIT)")
-        free: list = []
-        try:
-            return self._run(req, code, info, free)
-        finally:
-            self.vk.vkDeviceWaitIdle(self.device)
-            for f in reversed(free):
-                f()
+        return code, info
 
-    def _run(self, req: RunRequest, code: bytes, info: dict, free: list) -> dict:
+    def _run(self, req: RunRequest, code: bytes, info: dict, free: list, timer=None):
+        """Upload, run the pass and read back: the outputs. With `timer` ("wall" or
+        "timestamps") the uploads run once and the result is a function that runs the pass
+        alone again and returns its seconds (what `free` holds must outlive it)."""
         vk, dev, (w, h) = self.vk, self.device, req.size
         compute = info["stage"] == "comp"
         stage_bit = vk.VK_SHADER_STAGE_COMPUTE_BIT if compute else \
@@ -416,25 +487,32 @@ class VulkanRunner(Runner):
             pipe, render_pass, fb = self._graphics(req, info, module, layout, targets, free)
             bind_point = vk.VK_PIPELINE_BIND_POINT_GRAPHICS
         free.append(lambda: vk.vkDestroyPipeline(dev, pipe, None))
-        if not compute:
-            vk.vkCmdBeginRenderPass(cmd, vk.VkRenderPassBeginInfo(
-                sType=vk.VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO, renderPass=render_pass,
-                framebuffer=fb, renderArea=vk.VkRect2D(vk.VkOffset2D(0, 0),
-                                                       vk.VkExtent2D(w, h)),
-                clearValueCount=len(targets), pClearValues=[
-                    vk.VkClearValue(color=vk.VkClearColorValue(float32=[0.0] * 4))
-                    for _ in targets]), vk.VK_SUBPASS_CONTENTS_INLINE)
-        vk.vkCmdBindPipeline(cmd, bind_point, pipe)
-        vk.vkCmdBindDescriptorSets(cmd, bind_point, layout, 0, 1, [dset], 0, None)
-        if push:
-            vk.vkCmdPushConstants(cmd, layout, stage_bit, 0, size_block,
-                                  vk.ffi.new("char[]", data))
-        if compute:
-            lx, ly, _ = info["local_size"] or (1, 1, 1)
-            vk.vkCmdDispatch(cmd, -(-w // lx), -(-h // ly), 1)
-        else:
-            vk.vkCmdDraw(cmd, 3, 1, 0, 0)
-            vk.vkCmdEndRenderPass(cmd)
+
+        def record(cmd):               # the pass itself
+            if not compute:
+                vk.vkCmdBeginRenderPass(cmd, vk.VkRenderPassBeginInfo(
+                    sType=vk.VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO, renderPass=render_pass,
+                    framebuffer=fb, renderArea=vk.VkRect2D(vk.VkOffset2D(0, 0),
+                                                           vk.VkExtent2D(w, h)),
+                    clearValueCount=len(targets), pClearValues=[
+                        vk.VkClearValue(color=vk.VkClearColorValue(float32=[0.0] * 4))
+                        for _ in targets]), vk.VK_SUBPASS_CONTENTS_INLINE)
+            vk.vkCmdBindPipeline(cmd, bind_point, pipe)
+            vk.vkCmdBindDescriptorSets(cmd, bind_point, layout, 0, 1, [dset], 0, None)
+            if push:
+                vk.vkCmdPushConstants(cmd, layout, stage_bit, 0, size_block,
+                                      vk.ffi.new("char[]", data))
+            if compute:
+                lx, ly, _ = info["local_size"] or (1, 1, 1)
+                vk.vkCmdDispatch(cmd, -(-w // lx), -(-h // ly), 1)
+            else:
+                vk.vkCmdDraw(cmd, 3, 1, 0, 0)
+                vk.vkCmdEndRenderPass(cmd)
+        if timer is not None:
+            vk.vkEndCommandBuffer(cmd)
+            self._submit([cmd], free)
+            return self._repeatable(record, timer, free)
+        record(cmd)
         # read back: row 0 of the image is row 0 of the array (no flip: the module docstring)
         readback = []
         for o, img, _ in targets:
@@ -446,15 +524,65 @@ class VulkanRunner(Runner):
                                       1, [self._copy_region(w, h)])
             readback.append((o, mem))
         vk.vkEndCommandBuffer(cmd)
+        self._submit([cmd], free)
+        return {o: np.frombuffer(self._read(mem, w * h * 16), np.float32)
+                .reshape(h, w, 4).copy() for o, mem in readback}
+
+    def _submit(self, cmds: list, free: list) -> None:
+        """Submit the command buffers and wait for them (a fence made once per `free`)."""
+        vk, dev = self.vk, self.device
         fence = vk.vkCreateFence(dev, vk.VkFenceCreateInfo(
             sType=vk.VK_STRUCTURE_TYPE_FENCE_CREATE_INFO), None)
         free.append(lambda: vk.vkDestroyFence(dev, fence, None))
         vk.vkQueueSubmit(self.queue, 1, [vk.VkSubmitInfo(
-            sType=vk.VK_STRUCTURE_TYPE_SUBMIT_INFO, commandBufferCount=1,
-            pCommandBuffers=[cmd])], fence)
+            sType=vk.VK_STRUCTURE_TYPE_SUBMIT_INFO, commandBufferCount=len(cmds),
+            pCommandBuffers=cmds)], fence)
         vk.vkWaitForFences(dev, 1, [fence], vk.VK_TRUE, 60 * 10 ** 9)
-        return {o: np.frombuffer(self._read(mem, w * h * 16), np.float32)
-                .reshape(h, w, 4).copy() for o, mem in readback}
+
+    def _repeatable(self, record, timer: str, free: list):
+        """A command buffer holding only the pass (between two timestamps when `timer` is
+        "timestamps"), and the function that submits it and returns its seconds."""
+        import time
+        vk, dev = self.vk, self.device
+        cmd = vk.vkAllocateCommandBuffers(dev, vk.VkCommandBufferAllocateInfo(
+            sType=vk.VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO, commandPool=self.pool,
+            level=vk.VK_COMMAND_BUFFER_LEVEL_PRIMARY, commandBufferCount=1))[0]
+        free.append(lambda: vk.vkFreeCommandBuffers(dev, self.pool, 1, [cmd]))
+        stamps = timer == "timestamps"
+        if stamps:
+            pool = vk.vkCreateQueryPool(dev, vk.VkQueryPoolCreateInfo(
+                sType=vk.VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO,
+                queryType=vk.VK_QUERY_TYPE_TIMESTAMP, queryCount=2), None)
+            free.append(lambda: vk.vkDestroyQueryPool(dev, pool, None))
+        vk.vkBeginCommandBuffer(cmd, vk.VkCommandBufferBeginInfo(
+            sType=vk.VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO))
+        if stamps:
+            vk.vkCmdResetQueryPool(cmd, pool, 0, 2)
+            vk.vkCmdWriteTimestamp(cmd, vk.VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, pool, 0)
+        record(cmd)
+        if stamps:
+            vk.vkCmdWriteTimestamp(cmd, vk.VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, pool, 1)
+        vk.vkEndCommandBuffer(cmd)
+        fence = vk.vkCreateFence(dev, vk.VkFenceCreateInfo(
+            sType=vk.VK_STRUCTURE_TYPE_FENCE_CREATE_INFO), None)
+        free.append(lambda: vk.vkDestroyFence(dev, fence, None))
+        period = self.props.limits.timestampPeriod * 1e-9       # seconds a tick
+
+        def once() -> float:
+            t0 = time.perf_counter()
+            vk.vkQueueSubmit(self.queue, 1, [vk.VkSubmitInfo(
+                sType=vk.VK_STRUCTURE_TYPE_SUBMIT_INFO, commandBufferCount=1,
+                pCommandBuffers=[cmd])], fence)
+            vk.vkWaitForFences(dev, 1, [fence], vk.VK_TRUE, 60 * 10 ** 9)
+            wall = time.perf_counter() - t0
+            vk.vkResetFences(dev, 1, [fence])
+            if not stamps:
+                return wall
+            ticks = vk.ffi.new("uint64_t[2]")
+            vk.vkGetQueryPoolResults(dev, pool, 0, 2, vk.ffi.sizeof(ticks), ticks, 8,
+                                     vk.VK_QUERY_RESULT_64_BIT | vk.VK_QUERY_RESULT_WAIT_BIT)
+            return (ticks[1] - ticks[0]) * period
+        return once
 
     def _graphics(self, req, info, module, layout, targets, free):
         """The render pass (output i: colour attachment i, cleared to 0, left ready to copy),

@@ -127,3 +127,18 @@ def test_the_linear_filter_probe_runs_on_vulkan():
     w = runner_for("vulkan").filter_weights()
     assert w.shape == (PROBE_N,)
     assert np.max(np.abs(w - probe_fractions())) <= 1 / 16
+
+
+@pytest.mark.parametrize("source", [FRAG, COMP], ids=["frag", "compute"])
+@pytest.mark.parametrize("clock", ["wall", "device"])
+def test_the_pass_timer_times_the_pass_alone_on_either_clock(source, clock, monkeypatch):
+    """lavapipe is a CPU device (wall time minus an empty pass); the GPU path (timestamps
+    around the pass) runs here too by pretending it is not."""
+    r = runner_for("vulkan")
+    if clock == "device":
+        monkeypatch.setattr(type(r), "on_cpu", property(lambda self: False))
+    req = convention_request(source, "")
+    t = r.time_pass(req, repeat=3, warmup=1)
+    assert len(t.samples) == 3 and all(s > 0 for s in t.samples)
+    assert (t.method, len(t.empty)) == (("wall-minus-empty", 3) if clock == "wall" else
+                                        ("timestamps", 0))
