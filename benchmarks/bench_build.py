@@ -7,6 +7,7 @@
 - interpreter start-up, a no-op rebuild of the showcase, and one changed material among
   1,000 (a library of imported files, and one file);
 - 1,000 and 10,000 materials: build time and peak memory (RSS of the process);
+- shared programs: the files and bytes of the showcase and frame packs against their uses;
 - -j 1 against -j 2 on 1,000 materials (and that the packs are byte-identical);
 - prelude pruning (shadergen/prune.py): the showcase's generated lines, and the time
   glslangValidator takes over its GLSL programs and PoCL over its OpenCL programs (its
@@ -212,10 +213,11 @@ def main() -> int:
         f"{median(r[0] for r in js[1]) / median(r[0] for r in js[2]):.2f}x of -j 1; "
         f"packs byte-identical: {same}")
 
-    # 1,000 and 10,000 materials: build time and peak memory (a fresh cache: all rendered)
+    # 1,000 and 10,000 materials: build time and peak memory (a fresh cache: all rendered).
+    # As a library of 50 materials a file: 10,000 in one file is past the checker's limits
+    # of one file (dsl.parser.MAX_TOKENS), and 256 imports its limit of files.
     for count in ((1000,) if args.quick else (1000, 10000)):
-        f = work / f"m{count}.sg"
-        f.write_text(many_materials(count))
+        f = many_material_files(work / f"m{count}", count, per_file=50)
         rs = [run(SHADERGEN + ["build", str(f), "-o", str(work / f"big{count}-{i}"), "-q"],
                   env_with(work / f"cache-big{count}-{i}")) for i in range(args.big_runs)]
         variants = count * 3
@@ -228,10 +230,27 @@ def main() -> int:
         row(f"{count:,} materials no-op rebuild", f"{rebuild[0]:.3f} s", "")
     if args.quick:
         row("10,000 materials", "skipped", "--quick")
+    sharing_figures(work)
     prune_figures(work, n)
     import shutil
     shutil.rmtree(work, ignore_errors=True)
     return 0
+
+
+def sharing_figures(work: Path) -> None:
+    """Programs shared between uses (docs/pack.md, "One file per program"): the manifest's
+    uses against the files and bytes the showcase and frame packs hold."""
+    import json
+    for name in ("showcase", "frame"):
+        pack = work / f"share-{name}"
+        run(SHADERGEN + ["build", str(ROOT / "examples" / f"{name}.sg"), "-o", str(pack),
+                         "-q"], env_with(work / "cache"))
+        uses = json.loads((pack / "manifest.json").read_text())["variants"]
+        files = [p for p in pack.rglob("*") if p.is_file() and p.name != "manifest.json"]
+        row(f"{name} pack: programs (sources and SPIR-V) for its uses",
+            f"{len(files)} files, {sum(p.stat().st_size for p in files):,} B",
+            f"{len(uses)} uses in the manifest name {len({u['file'] for u in uses})} "
+            f"source files")
 
 
 PRUNE_SWITCH = r"""

@@ -2,7 +2,7 @@
 
 A target whose engines load compiled programs (Vulkan: SPIR-V) declares the tool that makes
 them, and every source of that target is compiled by it into the pack beside the source
-(`<material>/<slot>.<ext>`), then checked by the declared `checks` (spirv-val). The engine
+(`<technique>/<hash>.<ext>`, plan.Variant.program), then checked by the declared `checks` (spirv-val). The engine
 knows no tool by name: the command lines are data,
 
     [binary]
@@ -46,7 +46,7 @@ def declared(t) -> dict | None:
 def file_for(v) -> str | None:
     """The pack path of variant v's compiled form (beside its source), or None."""
     d = declared(v.target)
-    return f"{v.material}/{v.slot}.{d['ext']}" if d else None
+    return f"{v.program}.{d['ext']}" if d else None
 
 
 def support_file(t, path: str) -> str | None:

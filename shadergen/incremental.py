@@ -10,7 +10,7 @@ from pathlib import Path
 from . import binaries
 from .atomic import Identity, Reuse, Written, read_with_identity
 from .buildcache import Record, generator_fingerprint, variant_key
-from .pack import PackEntry, build_pack, manifest_text, write_pack_files
+from .pack import PackEntry, build_pack, check_programs, manifest_text, write_pack_files
 from .plan import Plan, Variant
 
 
@@ -64,23 +64,28 @@ def write_plan(plan: Plan, dest: Path, depfile: Path | None = None, jobs: int = 
     pack (pack.write_pack_files: only changed files are written, a no-op touches nothing)."""
     record, keys, fingerprint = Record(Path(dest)), {}, generator_fingerprint()
     record_folder = Path(dest).resolve()
+    check_programs(plan.variants)
     vkeys = [variant_key(v, fingerprint) for v in plan.variants]
     hits = [record.reusable(k, v.file) for k, v in zip(vkeys, plan.variants)]
-    todo = [v for v, hit in zip(plan.variants, hits) if hit is None]
-    sources, at = iter(render_all(todo, jobs)), iter(range(len(vkeys)))
-    old_manifest = _recorded_manifest(record, record_folder) if any(hits) else None
+    # a program several materials share is rendered once, and reused if any use of it was
+    shared = {v.file: hit for v, hit in zip(plan.variants, hits) if hit}
+    todo = {v.file: v for v in plan.variants if v.file not in shared}
+    sources = dict(zip(todo, render_all(list(todo.values()), jobs)))
+    old_manifest = _recorded_manifest(record, record_folder) if shared else None
+    at = iter(range(len(vkeys)))
 
     def entry(v: Variant) -> PackEntry:
         i = next(at)
-        if hits[i]:
+        if v.file in shared:
+            hit = shared[v.file]
             bfile = binaries.file_for(v)
             bident = record.files.get(bfile) if bfile else None
-            e = ReusedEntry(v, *hits[i], record_folder,
+            e = ReusedEntry(v, *hit, record_folder,
                             tuple(bident) if isinstance(bident, list) else None,
                             _record_in(old_manifest, record.spans.get(vkeys[i]),
-                                       v.file, hits[i][0]))
+                                       v.file, hit[0]) if hits[i] else None)
         else:
-            e = PackEntry(v, next(sources))
+            e = PackEntry(v, sources[v.file])
         keys[vkeys[i]] = (v.file, e.sha256)
         return e
     pack = build_pack(plan, entry)

@@ -16,7 +16,7 @@ from . import __version__, binaries, ir, jsonfmt
 from .atomic import Reuse, Written, scan, write_folder, write_if_changed
 from .bindings import interface
 from .catalog import techniques
-from .errors import fail
+from .errors import ExitCode, fail
 from .pack_checks import (MAX_MANIFEST_BYTES, MAX_PACK_SOURCE_BYTES, include_line,
                           manifest_problem, shown)
 from .plan import Plan, Variant, uniform_name
@@ -163,10 +163,27 @@ def _frame_json(plan: Plan) -> dict | None:
     return out
 
 
+def check_programs(variants: list[Variant]) -> None:
+    """Variants that share a file must be one program (plan.Variant.program names it by a
+    hash of its specialisation): two specialisations with one name are refused."""
+    seen: dict[str, str] = {}
+    for v in variants:
+        if seen.setdefault(v.file, v.specialisation) != v.specialisation:
+            raise fail(f"two programs would be written to {v.file}: {seen[v.file]} and "
+                       f"{v.specialisation} (a hash collision)", v.span,
+                       hint="this is a shadergen bug; please report it",
+                       exit_code=ExitCode.INTERNAL, code="E-program-name")
+
+
 def build_pack(plan: Plan, entry=None) -> Pack:
-    """The pack of a plan; entry(variant) makes each entry (default: rendered now)."""
+    """The pack of a plan; entry(variant) makes each entry (default: rendered now, each
+    program once however many materials share it)."""
     from .render import render_variant
-    entry = entry or (lambda v: PackEntry(v, render_variant(v)))
+    if entry is None:
+        check_programs(plan.variants)
+        rendered: dict[str, str] = {}
+        entry = (lambda v: PackEntry(v, rendered[v.file] if v.file in rendered else
+                                     rendered.setdefault(v.file, render_variant(v))))
     return Pack(plan.scene.name, plan.scene.resolution, [entry(v) for v in plan.variants],
                 Path(plan.scene.file).name, plan.scene.settings.get("error_budget"),
                 _frame_json(plan))
@@ -419,6 +436,8 @@ def load_pack(folder: Path) -> Pack:
     if budget is not None and not (type(budget) in (int, float) and 0 < budget <= 1):
         raise _pack_error(mpath, f"error_budget {budget!r} is not a number in (0, 1]")
     cat, tgt, entries, root = techniques(), targets(), [], mpath.parent.resolve()
+    uses: set[tuple[str, str, str]] = set()
+    read: dict[Path, str] = {}          # a program several materials share is read once
     for vj in m["variants"]:
         if not isinstance(vj, dict) or not all(
                 isinstance(vj.get(k), str) for k in ("technique", "target", "file", "material",
@@ -437,7 +456,8 @@ def load_pack(folder: Path) -> Pack:
         v = Variant(vj["material"], vj["slot"], t, tgt[vj["target"]],
                     _checked_params(mpath, vj, t))
         try:
-            src = read_regular(path, MAX_PACK_SOURCE_BYTES).decode("utf-8")
+            src = read[path] if path in read else \
+                read.setdefault(path, read_regular(path, MAX_PACK_SOURCE_BYTES).decode("utf-8"))
         except (NotRegular, TooLarge) as e:
             raise _pack_error(mpath, f"source {vj['file']} {e.strerror}")
         except OSError as e:
@@ -473,8 +493,11 @@ def load_pack(folder: Path) -> Pack:
                           if expected.get(k) != _unhashed(vj).get(k))
             raise _pack_error(mpath, f"{vj['file']}: {', '.join(diff)} differ from what "
                                      f"this shadergen generates for {t.name}")
-        if any(e.variant.file == v.file for e in entries):
-            raise _pack_error(mpath, f"{vj['file']} is listed twice")
+        use = (v.material, v.slot, v.target.name)
+        if use in uses:
+            raise _pack_error(mpath, f"{v.material}.{v.slot} is listed twice for "
+                                     f"{v.target.name}")
+        uses.add(use)
         entries.append(entry)
     frame = m.get("frame")
     if frame is not None and not isinstance(frame, dict):

@@ -7,12 +7,18 @@ read) are planned once per scene, however many materials read them.
 """
 from __future__ import annotations
 
+import functools
+import hashlib
+import json
 from dataclasses import dataclass, field
 
 from . import ir
 from .catalog import Technique, techniques
 from .errors import Span, fail
 from .target import Target, targets
+
+
+SPEC_HASH_CHARS = 12
 
 
 @dataclass
@@ -24,13 +30,32 @@ class Variant:
     params: dict[str, ir.ParamValue]
     span: Span | None = None
 
+    @functools.cached_property
+    def specialisation(self) -> str:
+        """What its program computes, less the target: the technique and its parameters
+        (constants by value, uniforms by name and type; a uniform's default is the
+        manifest's, never the source's). Variants of one target with the same
+        specialisation are one program, byte for byte, whatever material uses it."""
+        params = [(p.name, p.type, p.uniform, None if p.uniform else p.value)
+                  for _, p in sorted(self.params.items())]
+        return json.dumps([self.technique.name, params], sort_keys=True)
+
+    @functools.cached_property
+    def program(self) -> str:
+        """The program's name: the technique and a hash of the specialisation (48 bits:
+        build_pack refuses the collision it cannot rule out)."""
+        h = hashlib.sha256(self.specialisation.encode()).hexdigest()[:SPEC_HASH_CHARS]
+        return f"{self.technique.name}/{h}"
+
     @property
     def entry(self) -> str:
-        return f"sg_{self.material}_{self.slot}"
+        return "sg_" + self.program.replace("/", "_")
 
     @property
     def file(self) -> str:
-        return f"{self.material}/{self.slot}.{self.target.file_ext}"
+        """Its source in the pack: one file per program, which every material using that
+        program shares (the manifest names each use)."""
+        return f"{self.program}.{self.target.file_ext}"
 
     @property
     def stage(self) -> str:

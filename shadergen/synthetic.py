@@ -8,10 +8,13 @@ from pathlib import Path
 
 
 def material(i: int, bump: int | None = None) -> str:
+    # f0 and intensity's uniform default are left at the declared 0.028 and 0.18: the same
+    # programs and manifest as spelling them, in fewer tokens (10,000 materials must fit the
+    # checker's token limit, dsl.checker.MAX_TOTAL_TOKENS)
     lobe = 64 + i % 1000 + (1000 if i == bump else 0)
     return (f"material m{i} : skin {{\n  specular = skin_oily_blinn_phong("
-            f"small_lobe: {1 + i // 1000 % 60}, big_lobe: {lobe}, f0: 0.028, "
-            f"intensity: uniform(0.18), light_pos: uniform)\n}}\n")
+            f"small_lobe: {1 + i // 1000 % 60}, big_lobe: {lobe}, "
+            f"intensity: uniform, light_pos: uniform)\n}}\n")
 
 
 def _scene(n: int, targets: str) -> str:

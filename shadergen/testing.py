@@ -215,3 +215,18 @@ def skip_unemitted(config, items) -> None:
     if dropped:
         config.hook.pytest_deselected(items=dropped)
         items[:] = keep
+
+
+def use_file(pack: Path, use: str) -> Path:
+    """The file of a use's program in a built pack, the use spelled `material/slot.ext` (its
+    target by that extension): files are named by program, not material (docs/pack.md, "One
+    file per program"), so this asks the manifest."""
+    import json
+    pack = Path(pack)
+    material, rest = use.split("/", 1)
+    slot, ext = rest.split(".", 1)
+    for v in json.loads((pack / "manifest.json").read_text())["variants"]:
+        if (v["material"], v["slot"]) == (material, slot) and \
+                targets()[v["target"]].file_ext == ext:
+            return pack / v["file"]
+    raise KeyError(f"{pack}: no use {use}")

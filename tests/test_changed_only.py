@@ -8,7 +8,7 @@ import pytest
 from click.testing import CliRunner
 
 from shadergen.cli import main
-from shadergen.testing import EXAMPLES, require_runner
+from shadergen.testing import EXAMPLES, require_runner, use_file
 
 SKIN = str(EXAMPLES / "skin.sg")
 
@@ -41,7 +41,7 @@ def test_an_edited_source_runs_again_and_a_failure_is_not_remembered(tmp_path):
     assert CliRunner().invoke(main, ["build", SKIN, "--out", tmp_path, "-q"]).exit_code == 0
     pack = tmp_path / "skin"
     assert validate(pack).exit_code == 0
-    cl = pack / "face" / "specular.cl"
+    cl = use_file(pack, "face/specular.cl")
     cl.write_text(cl.read_text().replace("0.028f", "0.05f"))
     for _ in range(2):                              # failing: run (and fail) every time
         r = validate(pack)

@@ -10,7 +10,7 @@ from pathlib import Path
 import pytest
 from click.testing import CliRunner
 
-from shadergen.testing import EXAMPLES, ROOT, require_runner
+from shadergen.testing import EXAMPLES, ROOT, require_runner, use_file
 from shadergen.catalog import techniques
 from shadergen.cli import main
 
@@ -56,7 +56,8 @@ def test_build_writes_a_deterministic_pack_with_manifest(tmp_path):
         assert cli("build", SHOWCASE, "--out", out).exit_code == 0
     files = sorted(p.relative_to(a).as_posix() for p in a.rglob("*") if p.is_file())
     assert "showcase/manifest.json" in files
-    assert "showcase/face/specular.frag" in files and "showcase/face/specular.cl" in files
+    assert use_file(a / "showcase", "face/specular.frag").is_file()
+    assert use_file(a / "showcase", "face/specular.cl").is_file()
     for f in files:                     # byte-identical, and no absolute paths leak in
         data = (a / f).read_bytes()     # (compiled modules too: the .spv files are binary)
         assert data == (b / f).read_bytes()
@@ -65,14 +66,14 @@ def test_build_writes_a_deterministic_pack_with_manifest(tmp_path):
     assert m["scene"] == "showcase" and {"glsl", "opencl"} <= set(m["targets"])
     assert m["targets"] == sorted(m["targets"])
     v = next(x for x in m["variants"] if x["target"] == "opencl")
-    assert v["technique"] == "skin_oily_blinn_phong" and v["entry"] == "sg_face_specular"
+    assert v["technique"] == "skin_oily_blinn_phong" and v["entry"].startswith("sg_skin_oily_blinn_phong_")
     assert [u["name"] for u in v["uniforms"]] == ["u_intensity", "u_light_pos"]
 
 
 def test_constants_are_folded_and_uniforms_declared(tmp_path):
     cli("build", SHOWCASE, "--out", tmp_path)
-    cl_src = (tmp_path / "showcase/face/specular.cl").read_text()
-    glsl = (tmp_path / "showcase/face/specular.frag").read_text()
+    cl_src = use_file(tmp_path / "showcase", "face/specular.cl").read_text()
+    glsl = use_file(tmp_path / "showcase", "face/specular.frag").read_text()
     assert "0.028f" in cl_src and "u_f0" not in cl_src           # constant folded
     assert "const float u_intensity" in cl_src                   # uniform as kernel argument
     assert "uniform float u_intensity;" in glsl and "0.028" in glsl
@@ -93,7 +94,7 @@ def test_validate_showcase_passes_on_both_backends():
 def test_a_planted_error_in_one_backend_fails_validation(tmp_path, target, ext, old, new):
     require_runner("glsl"), require_runner("opencl")
     assert cli("build", SKIN, "--out", tmp_path).exit_code == 0
-    src = tmp_path / f"skin/face/specular.{ext}"
+    src = use_file(tmp_path / "skin", f"face/specular.{ext}")
     text = src.read_text()
     assert old in text
     src.write_text(text.replace(old, new))
@@ -348,10 +349,11 @@ def test_a_pack_folder_that_is_a_link_is_rebuilt_where_it_points(tmp_path):
     (tmp_path / "out/skin").symlink_to(real / "skin")
     # a file of the older build that this one does not make goes (a file the older build's
     # manifest does not name would be a user's, and is refused: tests/test_hardening_inputs)
-    assert (real / "skin/face/specular.cl").is_file()
+    cl = use_file(real / "skin", "face/specular.cl")
+    assert cl.is_file()
     assert cli("build", SKIN, "--out", tmp_path / "out", "--target", "glsl").exit_code == 0
     assert (tmp_path / "out/skin").is_symlink()
-    assert not (real / "skin/face/specular.cl").exists()
+    assert not cl.exists()
     assert (real / "skin/manifest.json").is_file()
     assert sorted(p.name for p in real.iterdir()) == ["skin"]
 
@@ -369,7 +371,7 @@ def test_fmt_refuses_a_read_only_file(tmp_path):
 def test_markdown_marks_a_failing_backend_and_prints_only_the_table(tmp_path):
     require_runner("glsl"), require_runner("opencl")
     assert cli("build", SKIN, "--out", tmp_path).exit_code == 0
-    cl_src = tmp_path / "skin/face/specular.cl"
+    cl_src = use_file(tmp_path / "skin", "face/specular.cl")
     cl_src.write_text(cl_src.read_text().replace("0.028f", "0.03f"))
     r = CliRunner().invoke(main, ["validate", str(tmp_path / "skin"), "--markdown"])
     assert r.exit_code == 1

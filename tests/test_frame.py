@@ -174,7 +174,9 @@ def test_a_shader_reading_the_wrong_pyramid_level_fails_frame_validation(tmp_pat
         pytest.skip("skipped: neither glsl nor opencl can start here")
     (tmp_path / "chain.sg").write_text(CHAIN)
     folder = api.build(tmp_path / "chain.sg", output=tmp_path / "pack")
-    for f in folder.glob("win/transparency.*"):      # the body reads level2 for level1
+    manifest = json.loads((folder / "manifest.json").read_text())
+    for f in {folder / v["file"] for v in manifest["variants"]    # the body reads level2
+              if v["material"] == "win" and not v["file"].endswith(".spv")}:   # for level1
         src = f.read_text()
         start = src.index("{", src.index("void main" if "void main" in src else "__kernel"))
         f.write_text(src[:start] + src[start:].replace("level1", "level2"))

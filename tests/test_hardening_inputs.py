@@ -20,7 +20,7 @@ import pytest
 from click.testing import CliRunner
 
 from shadergen.cli import main
-from shadergen.testing import EXAMPLES, ROOT, require_runner
+from shadergen.testing import EXAMPLES, ROOT, require_runner, use_file
 
 SKIN = str(EXAMPLES / "skin.sg")
 
@@ -192,11 +192,12 @@ def test_a_build_replaces_no_user_folder_directly_or_through_a_link(tmp_path):
 
 def test_a_users_file_put_in_a_pack_folder_is_not_deleted_by_a_rebuild(tmp_path):
     assert cli("build", SKIN, "--out", tmp_path, "-q").exit_code == 0
-    (tmp_path / "skin/face/notes.txt").write_text("mine")
+    notes = use_file(tmp_path / "skin", "face/specular.frag").parent / "notes.txt"
+    notes.write_text("mine")
     r = cli("build", SKIN, "--out", tmp_path, "--target", "glsl")
-    assert r.exit_code == 2 and "face/notes.txt" in r.output, r.output
-    assert (tmp_path / "skin/face/notes.txt").read_text() == "mine"
-    (tmp_path / "skin/face/notes.txt").unlink()
+    assert r.exit_code == 2 and "notes.txt" in r.output, r.output
+    assert notes.read_text() == "mine"
+    notes.unlink()
     r = cli("build", SKIN, "--out", tmp_path, "--depfile", tmp_path / "skin/skin.d", "-q")
     assert r.exit_code == 0, r.output                    # its own depfile is the pack's
     assert cli("build", SKIN, "--out", tmp_path, "--depfile", tmp_path / "skin/skin.d",
@@ -211,8 +212,8 @@ def test_a_link_to_a_pack_replaces_the_pack_and_keeps_the_link(tmp_path):
     r = cli("build", SKIN, "--out", out, "--target", "glsl", "-q")
     assert r.exit_code == 0, r.output
     assert (out / "skin").is_symlink()
-    assert sorted(p.name for p in (tmp_path / "packs/skin/face").iterdir()) == \
-        ["specular.frag"]
+    frag = use_file(tmp_path / "packs/skin", "face/specular.frag")
+    assert sorted(p.name for p in frag.parent.iterdir()) == [frag.name]
 
 
 @pytest.mark.parametrize("size", ["٣x٣", "１６x１６", "16x16x16", "0x16", "8193x1"])

@@ -20,7 +20,7 @@ from click.testing import CliRunner
 
 from shadergen.cli import main
 from shadergen.pack_checks import MAX_MANIFEST_DEPTH, include_line
-from shadergen.testing import EXAMPLES, require_runner
+from shadergen.testing import EXAMPLES, require_runner, use_file
 
 SKIN = str(EXAMPLES / "skin.sg")
 SECRET = "hardening-secret-7d1f"            # the "file outside the pack" a source includes
@@ -66,7 +66,7 @@ def test_a_source_that_reads_another_file_is_refused_and_leaks_nothing(pack, tmp
                                                                       file):
     secret = tmp_path / "secret.txt"
     secret.write_text(SECRET + "\n")
-    edit(pack / file, lambda s: line.format(f=secret) + "\n" + s)
+    edit(use_file(pack, file), lambda s: line.format(f=secret) + "\n" + s)
     for command in (["validate", pack, "--json"], ["validate", pack, "--report",
                                                    tmp_path / "rep"]):
         r = cli(*command)
@@ -96,7 +96,7 @@ KERNEL_START = re.compile(r"(const int sg_index = [^\n]*\n)")
 
 def test_an_endless_kernel_is_stopped_at_the_time_limit_and_reported(pack):
     require_runner("opencl")
-    edit(pack / "face/specular.cl", lambda s: KERNEL_START.sub(
+    edit(use_file(pack, "face/specular.cl"), lambda s: KERNEL_START.sub(
         r"\1    for (volatile int i = 0; i >= 0; i += 0) { sg_buf_specular[0].x += 1.0f; }\n",
         s, 1))
     r = cli("validate", pack, "--target", "opencl", "--run-timeout", "2")
@@ -115,10 +115,11 @@ def test_an_out_of_bounds_write_is_a_reported_failure_and_the_backend_restarts(b
     scene = tmp_path / "two.sg"
     text = Path(SKIN).read_text()
     scene.write_text(text.replace("material face", "material aface", 1)
+                     .replace("big_lobe: 96", "big_lobe: 97", 1)     # its own program
                      .replace("use face", "use aface, face") +
                      re.search(r"material face.*?\n}\n", text, re.S).group())
     assert cli("build", scene, "--out", out, "-q").exit_code == 0, scene.read_text()
-    edit(out / "skin/aface/specular.cl", lambda s: KERNEL_START.sub(
+    edit(use_file(out / "skin", "aface/specular.cl"), lambda s: KERNEL_START.sub(
         lambda m: m.group(1) + "    " + write + "\n", s, 1))
     r = cli("validate", out / "skin", "--target", "opencl", "--json")
     assert r.exit_code == 1, r.output
@@ -149,7 +150,7 @@ def _folder(path: Path) -> None:
 @pytest.mark.parametrize("file", ["manifest.json", "face/specular.cl"])
 def test_a_file_that_is_not_regular_is_refused_without_blocking(pack, make, file):
     try:
-        make(pack / file)
+        make(pack / file if file == "manifest.json" else use_file(pack, file))
     except PermissionError:
         pytest.skip("mknod needs root")
     for command in ("validate", "inspect"):
@@ -160,8 +161,9 @@ def test_a_file_that_is_not_regular_is_refused_without_blocking(pack, make, file
 
 
 def test_a_source_linked_to_a_device_outside_the_pack_is_refused(pack):
-    (pack / "face/specular.cl").unlink()
-    (pack / "face/specular.cl").symlink_to("/dev/zero")
+    cl = use_file(pack, "face/specular.cl")
+    cl.unlink()
+    cl.symlink_to("/dev/zero")
     r = cli("validate", pack)
     assert r.exit_code == 2 and "outside the pack" in r.output
 

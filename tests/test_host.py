@@ -196,8 +196,11 @@ def planted(work, name: str, edit) -> Path:
     return dest
 
 
-def variant(m: dict, target: str, file: str) -> dict:
-    return next(v for v in m["variants"] if v["target"] == target and v["file"] == file)
+def variant(m: dict, target: str, use: str) -> dict:
+    """The manifest entry of a use, `material/slot` (files are named by program)."""
+    material, slot = use.split("/")
+    return next(v for v in m["variants"] if v["target"] == target and
+                (v["material"], v["slot"]) == (material, slot))
 
 
 def mismatched(work, b, pack: Path, target: str) -> dict[str, float]:
@@ -232,7 +235,7 @@ def test_swapped_texture_unit_is_detected(work, baseline):
     b = baseline("glsl")
 
     def edit(m):
-        tex = {t["name"]: t for t in variant(m, "glsl", "window/transparency.frag")
+        tex = {t["name"]: t for t in variant(m, "glsl", "window/transparency")
                ["interface"]["textures"]}
         tex["backbuffer"]["unit"], tex["level1"]["unit"] = \
             tex["level1"]["unit"], tex["backbuffer"]["unit"]
@@ -244,13 +247,12 @@ def test_swapped_texture_unit_is_detected(work, baseline):
 def test_missing_binding_is_a_clear_error(work, target):
     """A texture binding removed from a variant's interface: exit 2 naming the pass, the
     input and the file, before any device is touched (no traceback)."""
-    file = {"glsl": "frosted/transparency.frag", "glsl_es": "frosted/transparency.es.frag",
-            "opencl": "frosted/transparency.cl"}[target]
-
     def edit(m):
-        it = variant(m, target, file)["interface"]
+        it = variant(m, target, "frosted/transparency")["interface"]
         it["textures"] = [t for t in it["textures"] if t["name"] != "level2"]
     pack = planted(work, f"no-binding-{target}", edit)
+    file = variant(json.loads((pack / "manifest.json").read_text()), target,
+                   "frosted/transparency")["file"]
     r = host(work, pack, work["root"] / "unused", "--target", target)
     assert r.returncode == 2, (r.returncode, r.stderr)
     assert "Traceback" not in r.stderr

@@ -15,7 +15,7 @@ from click.testing import CliRunner
 from shadergen import atomic
 from shadergen.cli import main
 from shadergen.synthetic import many_materials
-from shadergen.testing import EXAMPLES
+from shadergen.testing import EXAMPLES, use_file
 
 SHADERGEN = str(Path(sys.executable).parent / "shadergen")
 
@@ -71,9 +71,16 @@ def test_the_command_lines_own_no_op_path_prints_what_the_build_printed(tmp_path
     again = run()
     assert (again.returncode, again.stdout, again.stderr) == (0, first.stdout, "")
     assert stats(out / "many") == before
-    (out / "many" / "m0" / "specular.cl").write_text("edited\n")     # the pack changed
+    cl = use_file(out / "many", "m0/specular.cl")
+    cl.write_text("edited\n")                                      # the pack changed
     fixed = run()
-    assert fixed.returncode == 0 and "edited" not in (out / "many/m0/specular.cl").read_text()
+    assert fixed.returncode == 0 and "edited" not in cl.read_text()
+
+
+def m3_files(pack: Path) -> list[str]:
+    """The sources of material m3's programs (named by program: the manifest says which)."""
+    return sorted(use_file(pack, f"m3/specular.{ext}").relative_to(pack).as_posix()
+                  for ext in ("cl", "es.frag", "frag"))
 
 
 def test_one_changed_material_rewrites_only_its_files_and_the_manifest(tmp_path, monkeypatch):
@@ -86,8 +93,7 @@ def test_one_changed_material_rewrites_only_its_files_and_the_manifest(tmp_path,
     after = stats(out / "many")
     changed = sorted(k for k in after if (out / "many" / k).is_file() and
                      after[k] != before.get(k))    # folders are new: the pack was swapped
-    assert changed == ["m3/specular.cl", "m3/specular.es.frag", "m3/specular.frag",
-                       "manifest.json"], changed
+    assert changed == sorted(m3_files(out / "many") + ["manifest.json"]), changed
     clean = tmp_path / "clean"
     monkeypatch.setenv("SHADERGEN_CACHE_DIR", str(tmp_path / "other-cache"))  # from scratch
     build(scene, "--out", clean)
@@ -106,7 +112,7 @@ def test_unchanged_variants_records_are_spliced_from_the_last_manifest(tmp_path,
     monkeypatch.setattr(pack, "_variant_json", lambda e: made.append(e.variant.file) or real(e))
     scene.write_text(many_materials(6, bump=3))
     build(scene, "--out", out)
-    assert sorted(made) == ["m3/specular.cl", "m3/specular.es.frag", "m3/specular.frag"]
+    assert sorted(made) == m3_files(out / "many")
     m = out / "many" / "manifest.json"
     text = m.read_text()
     m.unlink()
@@ -125,7 +131,7 @@ def test_a_template_edit_rerenders_and_an_edited_pack_file_is_restored(tmp_path)
     scene.write_text((EXAMPLES / "skin.sg").read_text())
     build(scene, "--out", out)
     want = files(out / "skin")
-    f = out / "skin" / "face" / "specular.cl"
+    f = use_file(out / "skin", "face/specular.cl")
     f.write_text(f.read_text() + "// edited\n")
     build(scene, "--out", out)
     assert files(out / "skin") == want

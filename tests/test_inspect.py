@@ -10,7 +10,7 @@ from click.testing import CliRunner
 
 import shadergen
 from shadergen.cli import main
-from shadergen.testing import EXAMPLES
+from shadergen.testing import EXAMPLES, use_file
 
 
 def cli(*args):
@@ -101,9 +101,9 @@ def test_an_edited_source_is_reported(packs, tmp_path):
     import shutil
     copy = tmp_path / "skin"
     shutil.copytree(packs["skin"], copy)
-    f = copy / "face" / "specular.frag"
+    f = use_file(copy, "face/specular.frag")
     f.write_text(f.read_text() + "// edited\n")
-    p = next(p for p in inspect_json(copy)["programs"] if p["file"] == "face/specular.frag")
+    p = next(p for p in inspect_json(copy)["programs"] if p["file"] == f.relative_to(copy).as_posix())
     assert p["modified"] and p["sha256"] == hashlib.sha256(f.read_bytes()).hexdigest()
     assert "MODIFIED" in cli("inspect", copy).stdout
 

@@ -21,7 +21,8 @@ def test_required_pass_is_planned_once_per_target_for_all_its_readers():
     shared = [v for v in plan.variants if v.technique.name == "pyramid_downsample"]
     assert sorted(v.target.name for v in shared) == ["glsl", "opencl"]
     assert {v.material for v in shared} == {SCENE_PASS}
-    assert {v.file for v in shared} == {"scene/pyramid.frag", "scene/pyramid.cl"}
+    assert len({v.file for v in shared}) == 2      # one program per target
+    assert all(v.file.startswith("pyramid_downsample/") for v in shared)
 
 
 def test_a_material_that_already_builds_the_pass_serves_it():

@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 from click.testing import CliRunner
 
-from shadergen.testing import EXAMPLES, require_runner
+from shadergen.testing import EXAMPLES, require_runner, use_file
 from shadergen.cli import main
 from shadergen.report import NONFINITE_RGB, OVER_RGB, Display, heatmap, write_png
 
@@ -102,7 +102,7 @@ def test_a_failing_report_is_still_written(tmp_path):
     from shadergen.pack import build_pack
     from shadergen.plan import make_plan
     dest = write_pack(build_pack(make_plan(check_file(SKIN).scene(None))), tmp_path / "p")
-    f = dest / "face/specular.cl"
+    f = use_file(dest, "face/specular.cl")
     f.write_text(f.read_text().replace("0.028f", "0.05f"))
     r = CliRunner().invoke(main, ["validate", str(dest), "--backend", "glsl", "--backend",
                                   "opencl", "--size", "32x32", "--report", str(tmp_path / "r")])

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 from click.testing import CliRunner
 
-from shadergen.testing import EXAMPLES, require_runner
+from shadergen.testing import EXAMPLES, require_runner, use_file
 from shadergen.cli import main
 from shadergen.dsl import check_file
 from shadergen.pack import build_pack, write_pack
@@ -95,7 +95,7 @@ def test_progress_when_asked_even_without_a_terminal(both):
 
 def test_a_source_the_backend_rejects_is_an_error_and_exit_1(tmp_path, both):
     dest = write_pack(_pack(), tmp_path / "pack")
-    f = dest / "face/specular.cl"
+    f = use_file(dest, "face/specular.cl")
     f.write_text(f.read_text().replace("float NdotL", "flot NdotL"))
     r = cli("validate", dest)
     assert r.exit_code == 1

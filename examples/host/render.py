@@ -147,7 +147,8 @@ def plan(m: dict, pack: Path, target: str, size) -> tuple[list[dict], dict]:
         if field(r, "format", f"resource {name}", str) not in FORMATS:
             raise HostError(f"manifest: resource {name}: unknown format {r['format']!r}")
         r["size"] = scaled(size, field(r, "scale", f"resource {name}", (int, float)))
-    variants = {(v.get("target"), v.get("file")): v
+    # by use, not by file: materials that share a program share its file, not its uniforms
+    variants = {(v.get("target"), v.get("material"), v.get("slot")): v
                 for v in field(m, "variants", "manifest", list) if isinstance(v, dict)}
     jobs, ready = [], {n for n, r in resources.items() if r.get("external")}
     for p in field(frame, "passes", "frame", list):
@@ -156,8 +157,8 @@ def plan(m: dict, pack: Path, target: str, size) -> tuple[list[dict], dict]:
         if target not in programs:
             raise HostError(f"pass {pid} has no {target} program (the pack's targets: "
                             f"{', '.join(m.get('targets', []))})")
-        v = variants.get((target, programs[target]))
-        if v is None:
+        v = variants.get((target, p.get("material"), p.get("slot")))
+        if v is None or v.get("file") != programs[target]:
             raise HostError(f"pass {pid}: no {target} variant for {programs[target]}")
         job = {"id": pid, "file": programs[target], "variant": v,
                "interface": field(v, "interface", programs[target], dict),

@@ -1,6 +1,6 @@
 """Which names a user may give (materials, scenes, material uniforms and constants).
 
-A name reaches generated code (entry points ``sg_<material>_<slot>``, headers, uniforms), so it
+A name reaches generated code (uniforms) and the manifest a host reads, so it
 must be an identifier in every target and must not be a reserved word of any. Each target
 declares its words in one place, targets/<t>/target.toml: ``reserved = [...]`` (its
 language's keywords and words reserved for future use) and ``reserved_patterns`` (the rules

@@ -3,6 +3,7 @@
 reference. Skipped, with the reason, where no C++ compiler is installed."""
 from __future__ import annotations
 
+import json
 import re
 import subprocess
 
@@ -26,12 +27,15 @@ def test_the_buoyancy_example_compiles_runs_and_finds_the_reference_surface(tmp_
     r = CliRunner().invoke(main, ["build", str(EXAMPLES / "water.sg"), "--out",
                                   str(tmp_path / "out")])
     assert r.exit_code == 0, r.output
-    header = (tmp_path / "out" / "water" / "ocean_waves" / "geometry.hpp").read_text()
+    pack = tmp_path / "out" / "water"
+    (v,) = [v for v in json.loads((pack / "manifest.json").read_text())["variants"]
+            if (v["material"], v["slot"], v["target"]) == ("ocean_waves", "geometry", "cpp")]
+    header = (pack / v["file"]).read_text()
     exe = tmp_path / "buoyancy"
     ok, log = compile_files(runner.cmd, {"geometry.hpp": header, "example.cpp":
-                                         example_code().replace('"ocean_waves/geometry.hpp"',
-                                                                '"geometry.hpp"')},
-                            ["-std=c++17", "-Wall", "-Wextra", "-Werror", "example.cpp",
+                                         example_code()},
+                            ["-std=c++17", "-Wall", "-Wextra", "-Werror",
+                             f"-DSG_WATER=sg::{v['entry'][3:]}", "example.cpp",
                              "-o", str(exe)])
     assert ok, log
     out = subprocess.run([str(exe)], capture_output=True, text=True, check=True).stdout
