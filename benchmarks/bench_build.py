@@ -3,7 +3,8 @@
 - cold process: a fresh process generating the showcase (shadergen: a fresh build cache, so
   nothing is reused; also with the compile caches warm, every program still rendered) and
   MaterialX generating standard_surface in GLSL; output lines per second and their ratio;
-- warm generation per 1,000 output lines, in one process, for both;
+- warm generation per 1,000 output lines, in one process, for both (cpu time: the machine
+  may be shared);
 - interpreter start-up, a no-op rebuild of the showcase, and one changed material among
   1,000 (a library of imported files, and one file);
 - 1,000 and 10,000 materials: build time and peak memory (RSS of the process);
@@ -54,11 +55,11 @@ def generate():
     shader = gen.generate("SR_default", node, ctx)
     return sum(shader.getSourceCode(s).count("\n") for s in (mxs.VERTEX_STAGE, mxs.PIXEL_STAGE))
 lines = generate()
-if len(sys.argv) > 1:                     # warm: n more generations in this process
-    t = time.perf_counter()
+if len(sys.argv) > 1:                     # warm: n more generations in this process (cpu s)
+    t = time.process_time()
     for _ in range(int(sys.argv[1])):
         generate()
-    print(lines, (time.perf_counter() - t) / int(sys.argv[1]))
+    print(lines, (time.process_time() - t) / int(sys.argv[1]))
 else:
     print(lines)
 """
@@ -156,12 +157,12 @@ def main() -> int:
     # warm generation, in one process
     sg_warm = warm_shadergen() * 1000              # seconds per 1,000 lines
     row("shadergen warm generation per 1,000 lines", f"{sg_warm * 1000:.2f} ms",
-        "showcase, every variant rendered again in one process")
+        "cpu; showcase, every variant rendered again in one process")
     if mx_version:
         out = run([sys.executable, "-c", MATERIALX_COLD, "20"])[3].split()
         mx_warm = float(out[1]) / int(out[0]) * 1000
         row("MaterialX warm generation per 1,000 lines", f"{mx_warm * 1000:.2f} ms",
-            "standard_surface, 20 generations in one process")
+            "cpu; standard_surface, 20 generations in one process")
         row("warm per line, shadergen / MaterialX time", f"{sg_warm / mx_warm:.2f}x",
             "below 1: shadergen faster")
 
@@ -224,7 +225,7 @@ def main() -> int:
         row(f"{count:,} materials build ({variants:,} variants, "
             f"{pack_lines(work / f'big{count}-0'):,} lines)",
             f"{median(r[0] for r in rs):.2f} s",
-            f"peak RSS {max(r[2] for r in rs):.0f} MiB")
+            f"cpu {median(r[1] for r in rs):.2f} s; peak RSS {max(r[2] for r in rs):.0f} MiB")
         rebuild = run(SHADERGEN + ["build", str(f), "-o", str(work / f"big{count}-0"), "-q"],
                       env_with(work / f"cache-big{count}-0"))
         row(f"{count:,} materials no-op rebuild", f"{rebuild[0]:.3f} s", "")
@@ -319,7 +320,8 @@ def dir_bytes(folder: Path) -> dict[str, bytes]:
 
 
 def warm_shadergen(rounds: int = 3) -> float:
-    """Seconds per output line, rendering the showcase's variants again in a warm process."""
+    """Cpu seconds per output line, rendering the showcase's variants again in a warm
+    process."""
     from shadergen.dsl import check_file
     from shadergen.plan import make_plan
     from shadergen.render import render_variant
@@ -327,10 +329,10 @@ def warm_shadergen(rounds: int = 3) -> float:
     lines = sum(render_variant(v).count("\n") for v in plan.variants)   # warms everything
     times = []
     for _ in range(rounds):
-        t = time.perf_counter()
+        t = time.process_time()           # cpu, as MaterialX's: the machine may be shared
         for v in plan.variants:
             render_variant(v)
-        times.append(time.perf_counter() - t)
+        times.append(time.process_time() - t)
     return median(times) / lines
 
 

@@ -38,7 +38,7 @@ class Variant:
         specialisation are one program, byte for byte, whatever material uses it."""
         params = [(p.name, p.type, p.uniform, None if p.uniform else p.value)
                   for _, p in sorted(self.params.items())]
-        return json.dumps([self.technique.name, params], sort_keys=True)
+        return json.dumps([self.technique.name, params])    # no dicts: the default encoder
 
     @functools.cached_property
     def program(self) -> str:

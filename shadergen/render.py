@@ -15,7 +15,7 @@ from .bindings import SIZE_UNIFORM, glsl_type, uniform_block
 from .errors import ExitCode, fail
 from .plan import Variant, uniform_name
 from .resources import targets_root, technique_roots
-from .tables import all_tables
+from .tables import ON_DEMAND as tables_on_demand
 from .target import Target
 
 
@@ -68,7 +68,7 @@ def technique_text(v: Variant) -> tuple[str, str]:
     t, p = v.target, _Spelled(v)
     env = _env()
     ctx = dict(technique=v.technique, p=p, target=t.name, const_array=t.const_array,
-               tables=all_tables())
+               tables=tables_on_demand)
     body = env.get_template(_rel(v.technique.template_path)).render(**ctx)
     functions = ""
     if v.technique.functions_path.is_file():   # file-scope helpers (techniques/_lib/ too)

@@ -16,7 +16,9 @@ from __future__ import annotations
 
 import copy
 import functools
+import math
 import re
+import struct
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -53,13 +55,40 @@ def _matching_paren(source: str, open_: int) -> int:
     raise ValueError(f"unbalanced parenthesis at offset {open_}")
 
 
+def _f32(x: float) -> float:
+    """x rounded to float32 (inf past its range, as numpy rounds)."""
+    try:
+        return struct.unpack("<f", struct.pack("<f", x))[0]
+    except OverflowError:
+        return math.copysign(math.inf, x)
+
+
 def format_float(x: float) -> str:
-    """Shortest decimal that round-trips through float32, always with a '.' (so it is float)."""
-    import numpy as np      # here, not at the top: a no-op build spells no literal
-    s = np.format_float_positional(np.float32(x), unique=True, trim="0")
-    if "e" not in s and "." not in s:
-        s += ".0"
-    return s if not s.endswith(".") else s + "0"
+    """Shortest decimal that round-trips through float32, always with a '.' (so it is float):
+    numpy's format_float_positional(float32(x), unique=True, trim="0") digit for digit
+    (tests/test_speedups.py compares them), without importing numpy into a build. The
+    shortest correctly rounded '%e' spelling that reads back as the same float32 is the
+    shortest unique one, and the nearest of those."""
+    v = _f32(x)
+    if not math.isfinite(v):
+        import numpy as np
+        s = np.format_float_positional(np.float32(x), unique=True, trim="0")
+        return s if "e" in s or "." in s else s + ".0"
+    for digits in range(1, 10):         # 9 significant digits always round-trip float32
+        s = f"{v:.{digits - 1}e}"
+        if _f32(float(s)) == v:
+            break
+    mant, exp = s.split("e")
+    sign = "-" if mant.startswith("-") else ""
+    digits_ = mant.lstrip("-").replace(".", "").rstrip("0") or "0"
+    e = int(exp)
+    if digits_ == "0":
+        return sign + "0.0"
+    if e >= 0:
+        whole, frac = digits_[:e + 1].ljust(e + 1, "0"), digits_[e + 1:] or "0"
+    else:
+        whole, frac = "0", "0" * (-e - 1) + digits_
+    return f"{sign}{whole}.{frac}"
 
 
 # Looked up for every variant of every build (the manifest's interface and support files):

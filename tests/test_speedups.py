@@ -49,3 +49,23 @@ def test_compare_pair_is_the_two_way_compare(seed, channels):
         flat = arr.reshape(-1)
         flat[rng.choice(flat.size, k, replace=False)] = rng.choice([np.nan, np.inf, -np.inf], k)
     assert compare_pair(a, b, 2e-4, channels) == _compare_pair_both_ways(a, b, 2e-4, channels)
+
+
+def test_format_float_spells_what_numpy_spells():
+    """target.format_float without numpy is numpy's shortest float32 spelling, digit for
+    digit, over random bit patterns (denormals and the extremes included) and values."""
+    from shadergen.target import format_float
+
+    def numpy_spelling(x):
+        s = np.format_float_positional(np.float32(x), unique=True, trim="0")
+        if "e" not in s and "." not in s:
+            s += ".0"
+        return s if not s.endswith(".") else s + "0"
+    rng = np.random.default_rng(7)
+    bits = rng.integers(0, 2**32, 20000, dtype=np.uint64).astype(np.uint32).view(np.float32)
+    values = [float(v) for v in bits if np.isfinite(v)] + \
+        list(rng.uniform(-10, 10, 5000)) + \
+        list(rng.uniform(0, 1, 5000) * 10.0 ** rng.integers(-12, 12, 5000)) + \
+        [0.0, -0.0, 1.0, 0.1, 64.0, 1e-7, 3.4028234e38, 1e-45, 0.028, 16777217.0, 1e40]
+    with np.errstate(over="ignore"):                 # 1e40 is inf in float32
+        assert [format_float(v) for v in values] == [numpy_spelling(v) for v in values]

@@ -9,6 +9,10 @@ one place.
 """
 from __future__ import annotations
 
+import functools
+import importlib
+import re
+from pathlib import Path
 from typing import Callable
 
 TABLES: dict[str, Callable] = {}
@@ -30,9 +34,44 @@ def all_tables() -> dict[str, Callable]:
     """Every registered table (each module of this package registers its own; imported
     once a process: every rendered variant asks)."""
     if not _LOADED:
-        import importlib
         import pkgutil
         for m in pkgutil.iter_modules(__path__):
             importlib.import_module(f"{__name__}.{m.name}")
         _LOADED.append(True)
     return TABLES
+
+
+@functools.cache
+def _owners() -> dict[str, str]:
+    """Table name -> the module of this package that registers it, read from the sources
+    (`@table("name")`) without importing them."""
+    out = {}
+    for f in sorted(Path(__file__).parent.glob("[!_]*.py")):
+        for name in re.findall(r"""@table\(\s*["']([^"']+)["']""", f.read_text("utf-8")):
+            out.setdefault(name, f.stem)
+    return out
+
+
+class _OnDemand:
+    """all_tables() as templates read it (`tables.<name>`): a table's module is imported
+    when a template first asks for one of its tables. Most programs use none, and the
+    tables import numpy, which a build otherwise does without."""
+
+    def __getattr__(self, name: str) -> Callable:
+        if name.startswith("__"):
+            raise AttributeError(name)
+        if name not in TABLES and name in _owners():
+            importlib.import_module(f"{__name__}.{_owners()[name]}")
+        try:
+            return TABLES[name]
+        except KeyError:
+            raise AttributeError(name) from None
+
+    def __getitem__(self, name: str) -> Callable:
+        try:
+            return self.__getattr__(name)
+        except AttributeError:
+            raise KeyError(name) from None
+
+
+ON_DEMAND = _OnDemand()
