@@ -155,6 +155,8 @@ class Technique:
     min_size: tuple[int, int] = (1, 1)   # smallest output (w, h) its neighbourhoods make sense at
     repeat: int = 1              # instances a frame runs, each reading the one before (pyramid)
     repeat_scale: float = 1.0    # instance n runs at repeat_scale ** n of the frame's size
+    # camera quantity -> the parameter carrying it ([camera]; shadergen/camera.py)
+    camera: dict = field(default_factory=dict)
     folder: Path = field(default=Path("."), compare=False)
 
     @property
@@ -218,7 +220,7 @@ def _load(folder: Path) -> Technique:
                  for n, q in data.get("quality", {}).items()},
         min_size=tuple(data.get("min_size", (1, 1))), repeat=data.get("repeat", 1),
         repeat_scale=data.get("repeat_scale", 1.0),
-        folder=folder)
+        camera=dict(data.get("camera", {})), folder=folder)
 
 
 @functools.cache
