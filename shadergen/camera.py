@@ -170,17 +170,7 @@ class Camera:
     # -- the basis ------------------------------------------------------------------------
     def basis(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(right, up, forward): unit world directions of the image's x, its y, and the view."""
-        eye = np.asarray(self.eye, dtype=np.float64)
-        fwd = _unit(np.asarray(self.look_at, dtype=np.float64) - eye,
-                    "look_at - eye (the view direction)")
-        right = np.cross(fwd, np.asarray(self.up, dtype=np.float64))
-        if not np.linalg.norm(right) > 1e-12 * np.linalg.norm(self.up):
-            raise CameraError(f"up {list(self.up)} is along the view direction "
-                              f"{fwd.tolist()}: the image has no up")
-        right = _unit(right, "cross(forward, up)")
-        up = np.cross(right, fwd)
-        c, s = math.cos(self.roll), math.sin(self.roll)
-        return c * right + s * up, c * up - s * right, fwd
+        return basis(self.eye, self.look_at, self.up, self.roll)
 
     def orientation(self) -> np.ndarray:
         """3x3 view -> world rotation (columns right, up, -forward)."""
@@ -239,28 +229,73 @@ class Camera:
         return self.view() @ mirror(normal, offset)
 
     # -- the screen -----------------------------------------------------------------------
-    def project(self, points: np.ndarray, aspect: float) -> np.ndarray:
-        """World points (..., 3) -> uv (..., 2) of the image (uv = ndc / 2 + 1/2, any clip:
-        x and y do not depend on it); points at or behind the eye are clamped to a view
-        depth of 1e-4 m, as the water passes do."""
+    def scale(self, aspect: float) -> np.ndarray:
+        """(P00, P11) = (focal / aspect, focal)."""
+        return np.array([self.focal / aspect, self.focal])
+
+    def rays(self, w: int, h: int) -> np.ndarray:
+        """(h, w, 3) unit world directions through the pixel centres of a w x h image, row 0
+        = ndc y -1 (the pack's pixel_origin: the bottom of the picture)."""
         right, up, fwd = self.basis()
-        v = np.asarray(points, dtype=np.float64) - np.asarray(self.eye, dtype=np.float64)
-        z = np.maximum(v @ fwd, 1e-4)[..., None]
-        scale = np.array([self.focal / aspect, self.focal])
-        return 0.5 + 0.5 * scale * np.stack([v @ right, v @ up], -1) / z
+        t = math.tan(0.5 * self.fov_y)
+        sx = ((np.arange(w) + 0.5) / w * 2 - 1) * t * (w / h)
+        sy = ((np.arange(h) + 0.5) / h * 2 - 1) * t
+        x, y = np.meshgrid(sx, sy)
+        d = fwd + x[..., None] * right + y[..., None] * up
+        return d / np.linalg.norm(d, axis=-1, keepdims=True)
+
+    def project(self, points: np.ndarray, aspect: float) -> np.ndarray:
+        return project(points, self.eye, self.basis(), self.scale(aspect))
 
     def depth(self, points: np.ndarray) -> np.ndarray:
-        """Linear view depth (metres along the view direction, -z_view) of world points."""
-        _, _, fwd = self.basis()
-        return (np.asarray(points, dtype=np.float64) - np.asarray(self.eye)) @ fwd
+        return depth(points, self.eye, self.basis())
 
-    def reconstruct(self, uv: np.ndarray, depth: np.ndarray, aspect: float) -> np.ndarray:
-        """uv (..., 2) and linear view depth (...) -> world points (..., 3)."""
-        right, up, fwd = self.basis()
-        s = (2.0 * np.asarray(uv, dtype=np.float64) - 1.0) / np.array([self.focal / aspect,
-                                                                       self.focal])
-        ray = fwd + s[..., :1] * right + s[..., 1:] * up
-        return np.asarray(self.eye, dtype=np.float64) + np.asarray(depth)[..., None] * ray
+    def reconstruct(self, uv: np.ndarray, depth_: np.ndarray, aspect: float) -> np.ndarray:
+        return reconstruct(uv, depth_, self.eye, self.basis(), self.scale(aspect))
+
+
+def basis(eye, look_at, up=(0.0, 1.0, 0.0), roll: float = 0.0, unit=None):
+    """(right, up, forward) of a camera (the convention's basis, roll applied). `unit`
+    normalizes; by default a degenerate camera is a CameraError, while a reference passes
+    its zero-safe normalize to follow the shaders' safe_normalize instead."""
+    strict = unit is None
+    unit = unit or _unit
+    eye = np.asarray(eye, dtype=np.float64)
+    fwd = unit(np.asarray(look_at, dtype=np.float64) - eye, "look_at - eye (the view direction)") \
+        if strict else unit(np.asarray(look_at, dtype=np.float64) - eye)
+    right = np.cross(fwd, np.asarray(up, dtype=np.float64))
+    if strict and not np.linalg.norm(right) > 1e-12 * np.linalg.norm(up):
+        raise CameraError(f"up {list(up)} is along the view direction {fwd.tolist()}: "
+                          f"the image has no up")
+    right = unit(right, "cross(forward, up)") if strict else unit(right)
+    upv = np.cross(right, fwd)
+    if roll == 0.0:          # exactly the unrolled basis (what the water passes compute)
+        return right, upv, fwd
+    c, s = math.cos(roll), math.sin(roll)
+    return c * right + s * upv, c * upv - s * right, fwd
+
+
+def project(points, eye, basis_, scale) -> np.ndarray:
+    """World points (..., 3) -> uv (..., 2) of the image, uv = ndc / 2 + 1/2 (x, y do not
+    depend on the clip space); scale = (P00, P11). Points at or behind the eye are clamped
+    to a view depth of 1e-4 m, as the water passes do."""
+    right, up, fwd = basis_
+    v = np.asarray(points, dtype=np.float64) - np.asarray(eye, dtype=np.float64)
+    z = np.maximum(v @ fwd, 1e-4)[..., None]
+    return 0.5 + 0.5 * np.asarray(scale) * np.stack([v @ right, v @ up], -1) / z
+
+
+def depth(points, eye, basis_) -> np.ndarray:
+    """Linear view depth (metres along the view direction, -z_view) of world points."""
+    return (np.asarray(points, dtype=np.float64) - np.asarray(eye, dtype=np.float64)) @ basis_[2]
+
+
+def reconstruct(uv, depth_, eye, basis_, scale) -> np.ndarray:
+    """uv (..., 2) and linear view depth (...) -> world points (..., 3)."""
+    right, up, fwd = basis_
+    s = (2.0 * np.asarray(uv, dtype=np.float64) - 1.0) / np.asarray(scale)
+    ray = fwd + s[..., :1] * right + s[..., 1:] * up
+    return np.asarray(eye, dtype=np.float64) + np.asarray(depth_)[..., None] * ray
 
 
 def _clip_range(clip: str) -> tuple[float, float]:

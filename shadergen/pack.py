@@ -12,7 +12,7 @@ import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from . import __version__, binaries, ir, jsonfmt
+from . import __version__, binaries, camera, ir, jsonfmt
 from .atomic import Reuse, Written, write_folder, write_if_changed
 from .bindings import interface
 from .catalog import techniques
@@ -37,6 +37,9 @@ CONVENTIONS = {
     "sg_size": "the program's output size in pixels (ivec2 / int2): set it on every program",
     "formats": "float32 | float16 | unorm8: how a resource is stored (RGBA); a program reads "
                "and writes float values, the host stores them in the declared format",
+    # the one camera convention (shadergen/camera.py, docs/camera.md); each variant that
+    # reads the camera names the uniforms carrying it (`camera`)
+    "camera": camera.CONVENTION,
 }
 # A screen pass is one full-screen draw, no blending, depth or culling.
 SCREEN_PIPELINE = {"blend": "none", "depth_test": False, "depth_write": False,
@@ -142,7 +145,18 @@ def _variant_json(e: PackEntry) -> dict:
             e.binary).hexdigest()}} if binaries.declared(v.target) else {}),
         "interface": interface(v),
         "pipeline": SCREEN_PIPELINE if v.stage == "frag" else None,
+        **({"camera": _camera_json(v)} if t.camera else {}),
     }
+
+
+def _camera_json(v) -> dict:
+    """What a host fills from its own camera (docs/camera.md): the target's clip space and,
+    per camera quantity, the parameter carrying it and its uniform (None: folded into the
+    source at the scene's value)."""
+    return {"clip_space": camera.clip_space(v.target),
+            "quantities": {q: {"param": p, "uniform": uniform_name(p)
+                               if v.params[p].uniform else None}
+                           for q, p in sorted(v.technique.camera.items())}}
 
 
 def _frame_json(plan: Plan) -> dict | None:

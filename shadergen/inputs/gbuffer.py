@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..camera import Camera
 from . import generator
 
 CAMERA = np.array([0.0, 0.0, 5.0])       # matches skin_oily_blinn_phong's camera_pos default
@@ -45,15 +46,10 @@ def _normalize(v):
 
 
 def _camera_rays(w, h, eye, target, fov_y):
-    """Unit ray directions through pixel centres; pixel y grows upward (row 0 = bottom)."""
-    fwd = _normalize(np.asarray(target, float) - eye)
-    right = _normalize(np.cross(fwd, [0.0, 1.0, 0.0]))
-    up = np.cross(right, fwd)
-    t = np.tan(np.radians(fov_y) / 2)
-    sx = ((np.arange(w) + 0.5) / w * 2 - 1) * t * (w / h)
-    sy = ((np.arange(h) + 0.5) / h * 2 - 1) * t
-    x, y = np.meshgrid(sx, sy)
-    return _normalize(fwd + x[..., None] * right + y[..., None] * up)
+    """Unit ray directions through pixel centres; pixel y grows upward (row 0 = bottom): the
+    camera of shadergen/camera.py (y up, no roll), fov_y in degrees."""
+    return Camera(eye=tuple(eye), look_at=tuple(np.asarray(target, float)),
+                  fov_y=np.radians(fov_y)).rays(w, h)
 
 
 def _trace(origin, dirs):

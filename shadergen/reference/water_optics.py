@@ -12,38 +12,46 @@ from __future__ import annotations
 
 import numpy as np
 
+from .. import camera
 from . import normalize
 from .optics import refract            # Snell's law in vector form
 from .texture import pixel_uv, sample_linear
 
 # -- optics of the surface (slides 86-98) ----------------------------------------------------
-# Camera: basis from eye and look-at with y up; symmetric perspective, focal = 1/tan(fovy/2),
-# aspect = output width / height. Light below the surface: our approximation of the talk's
-# appendix, stated in water_underwater's technique.toml summary.
+# Camera: shadergen/camera.py's convention (docs/camera.md) from the parameters eye, look_at,
+# up (roll applied) and focal = 1/tan(fovy/2), aspect = output width / height. Light below the
+# surface: our approximation of the talk's appendix, stated in water_underwater's
+# technique.toml summary.
 
 
 class Camera:
+    """The water passes' camera from their parameters; degenerate cameras (the eye at the
+    look-at point) normalize to zero vectors, as the shaders' safe_normalize does."""
+
     def __init__(self, params: dict, h: int, w: int):
         self.eye = np.asarray(params["eye"], float)
-        f = np.asarray(params["look_at"], float) - self.eye
-        self.fwd = normalize(f)
-        r = np.cross(self.fwd, [0.0, 1.0, 0.0])
-        self.right = normalize(r)
-        self.up = np.cross(self.right, self.fwd)
+        self.basis = camera.basis(self.eye, params["look_at"], params.get("up", (0.0, 1.0, 0.0)),
+                                  unit=lambda v: normalize(v))
+        self.right, self.up, self.fwd = self.basis
         self.scale = np.array([params["focal"] * h / w, params["focal"]])
 
     def depth(self, q):
-        return (q - self.eye) @ self.fwd
+        return camera.depth(q, self.eye, self.basis)
 
     def project(self, q):
-        v = q - self.eye
-        z = np.maximum(v @ self.fwd, 1e-4)[..., None]
-        return 0.5 + 0.5 * self.scale * np.stack([v @ self.right, v @ self.up], -1) / z
+        return camera.project(q, self.eye, self.basis, self.scale)
 
     def reconstruct(self, uv, depth):
-        s = (2.0 * uv - 1.0) / self.scale
-        ray = self.fwd + s[..., :1] * self.right + s[..., 1:] * self.up
-        return self.eye + depth[..., None] * ray
+        return camera.reconstruct(uv, depth, self.eye, self.basis, self.scale)
+
+
+def mirror(q: np.ndarray, params: dict) -> np.ndarray:
+    """Points (..., 3) mirrored in the water plane `plane` (n . x = w in world space, n need
+    not be unit; default (0, 1, 0, 0): the still surface y = 0) by shadergen/camera.py's
+    mirror matrix."""
+    plane = np.asarray(params.get("plane", (0.0, 1.0, 0.0, 0.0)), float)
+    m = camera.mirror(plane[:3], plane[3] / np.linalg.norm(plane[:3]))
+    return q @ m[:3, :3].T + m[:3, 3]
 
 
 class WaterPixel:

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from shadergen import camera
 from shadergen.reference import reference
 from shadergen.reference.backbuffer import Surface
 from shadergen.reference.optics import reflect
@@ -20,9 +21,8 @@ from shadergen.reference.texture import sample_linear
 def reflection_dual_paraboloid(inputs: dict, params: dict) -> dict:
     s = Surface(inputs)
     r = reflect(s.i, s.n)
-    a = params["env_yaw"]                            # view -> environment frame: yaw about y
-    re = np.stack([np.cos(a) * r[..., 0] + np.sin(a) * r[..., 2], r[..., 1],
-                   -np.sin(a) * r[..., 0] + np.cos(a) * r[..., 2]], -1)
+    # view -> environment frame: the camera's orientation (shadergen/camera.py)
+    re = r @ camera.rotation(params["env_yaw"], params["env_pitch"], params["env_roll"]).T
     front = re[..., 2] >= 0.0
     uv = re[..., :2] / (1.0 + np.abs(re[..., 2:3])) * 0.5 + 0.5
     env = np.where(front[..., None], sample_linear(inputs["env_front"], uv)[..., :3],

@@ -10,7 +10,7 @@ from shadergen.reference import normalize, reference, rgba
 from shadergen.reference.optics import schlick   # Schlick 1994 from an IOR
 from shadergen.reference.rgbm import rgbm_decode
 from shadergen.reference.texture import sample_linear
-from shadergen.reference.water_optics import WaterPixel, underwater_light
+from shadergen.reference.water_optics import WaterPixel, mirror, underwater_light
 
 
 def sun_specular(r: np.ndarray, params: dict) -> np.ndarray:
@@ -38,7 +38,7 @@ def water_surface(inputs: dict, params: dict) -> dict:
     under, dist = underwater_light(px, params)
     r = px.i - 2.0 * np.sum(px.n * px.i, -1, keepdims=True) * px.n
     q = px.p + params["reflect_distance"] * r
-    q[..., 1] = -q[..., 1]                               # mirrored in the plane y = 0
+    q = mirror(q, params)                                # in the water plane (y = 0)
     refl = rgbm_decode(sample_linear(inputs["reflection"], px.cam.project(q)),
                        float(params["reflection_range"]))
     f = schlick(np.clip(-np.sum(px.n * px.i, -1), 0.0, 1.0), params["ior"])[..., None]

@@ -9,7 +9,7 @@ from shadergen.reference import normalize, reference, rgba
 from shadergen.reference.optics import refract, schlick   # Snell's law; Schlick 1994 from an IOR
 from shadergen.reference.rgbm import rgbm_decode
 from shadergen.reference.texture import pixel_uv, sample_linear
-from shadergen.reference.water_optics import Camera
+from shadergen.reference.water_optics import Camera, mirror
 
 
 # -- swamp water (slide 102) -----------------------------------------------------------------
@@ -36,7 +36,7 @@ def water_swamp(inputs: dict, params: dict) -> dict:
     sun = floor + (1 - floor) * sample_linear(blur, pixel_uv(h, w))[..., 3:4]
     r = i - 2.0 * np.sum(nrm * i, -1, keepdims=True) * nrm
     q = p + params["reflect_distance"] * r
-    q[..., 1] = -q[..., 1]
+    q = mirror(q, params)                                # in the water plane (y = 0)
     refl = sun * rgbm_decode(sample_linear(inputs["reflection"], cam.project(q)),
                              float(params["reflection_range"]))
     f = schlick(np.clip(-np.sum(nrm * i, -1), 0.0, 1.0), ior)[..., None]
