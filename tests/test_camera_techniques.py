@@ -5,6 +5,7 @@ checked where it has one the reference alone can show (the environment map's fra
 plane)."""
 from __future__ import annotations
 
+import json
 import math
 import re
 
@@ -15,7 +16,7 @@ from shadergen import api, camera
 from shadergen.catalog import techniques
 from shadergen.reference import REFERENCES
 from shadergen.target import targets
-from shadergen.testing import require_runner
+from shadergen.testing import EXAMPLES, assert_example_validates, require_runner
 
 SIZE = (96, 64)
 ASPECT = SIZE[0] / SIZE[1]
@@ -103,3 +104,59 @@ def test_water_plane_is_any_plane():
     np.testing.assert_array_equal(run([0.0, 1.0, 0.0, 0.0]), api.run_reference(name, inputs)["color"])
     np.testing.assert_allclose(run([0.1, 2.0, -0.2, 0.4]), run([0.05, 1.0, -0.1, 0.2]), atol=1e-12)
     assert np.abs(run([0.1, 1.0, 0.0, 0.0]) - run([0.0, 1.0, 0.0, 0.0])).max() > 1e-3
+
+
+# -- the scene's camera (docs/dsl.md, "The camera"; examples/camera.sg) ------------------------
+EXAMPLE_CAMERA = camera.Camera(eye=(0.4, 3.1, 4.2), look_at=(0.1, 0.2, -0.5),
+                               roll=math.radians(20.0), fov_y=math.radians(60.0))
+
+
+def test_scene_camera_reaches_every_camera_technique_as_uniforms(tmp_path):
+    """examples/camera.sg states its camera once: every program of a technique that reads the
+    camera has it as uniforms (defaults = the camera's values), named in the manifest."""
+    pack = api.build(EXAMPLES / "camera.sg", output=tmp_path / "p")
+    m = json.loads((pack / "manifest.json").read_text())
+    assert m["conventions"]["camera"] == camera.CONVENTION
+    seen = set()
+    for v in m["variants"]:
+        t = techniques()[v["technique"]]
+        if not t.camera:
+            assert "camera" not in v
+            continue
+        seen.add(t.name)
+        assert v["camera"]["clip_space"] == ("vulkan" if v["target"] == "vulkan" else "gl")
+        want = camera.params_for(t, EXAMPLE_CAMERA, 96 / 64)
+        defaults = {u["name"]: u["default"] for u in v["uniforms"]}
+        for q, entry in v["camera"]["quantities"].items():
+            value = want[entry["param"]]
+            if t.params[entry["param"]].uniform:
+                np.testing.assert_allclose(defaults[entry["uniform"]], value, rtol=1e-15)
+            else:
+                assert entry["uniform"] is None
+                np.testing.assert_allclose(v["params"][entry["param"]]["value"], value, rtol=1e-15)
+    assert seen == {"water_surface", "reflection_dual_paraboloid", "glass_fresnel",
+                    "skin_oily_blinn_phong"}
+
+
+@pytest.mark.parametrize("technique", ["water_surface", "reflection_dual_paraboloid",
+                                       "glass_fresnel", "skin_oily_blinn_phong"])
+@pytest.mark.parametrize("backend", ["glsl", "opencl"])
+def test_scene_camera_example_validates(technique, backend):
+    assert_example_validates("camera.sg", technique, backend)
+
+
+def test_a_material_keeps_its_own_camera_without_a_scene_camera():
+    """The same material in a scene without a camera keeps its per-material parameters."""
+    from shadergen.dsl.checker import check_source
+    src = ("material sea : water { surface = water_surface(eye: (0, 2, 5)) }\n"
+           "material calm : water { surface = water_surface() }\n"
+           "scene old { use sea }\n"
+           "scene cammed { use calm  camera = {eye: (1, 2, 3), look_at: (0, 0, 0), roll: 0.5} }\n"
+           "scene plain { use calm }\n")
+    prog = check_source(src, "c.sg")
+    by = {s.name: s.materials[0].uses[0].params for s in prog.scenes}
+    assert by["old"]["eye"].value == [0.0, 2.0, 5.0] and not by["old"]["eye"].uniform
+    assert by["cammed"]["eye"].value == [1.0, 2.0, 3.0] and by["cammed"]["eye"].uniform
+    cam = camera.Camera(eye=(1, 2, 3), look_at=(0, 0, 0), roll=0.5)
+    np.testing.assert_allclose(by["cammed"]["up"].value, cam.basis()[1], rtol=1e-15)
+    assert by["plain"]["eye"].value == techniques()["water_surface"].params["eye"].default

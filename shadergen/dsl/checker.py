@@ -17,7 +17,7 @@ from ..catalog import Param, Technique, techniques
 from ..errors import Diagnostic, ExitCode, ShadergenError, Span, fail
 from ..safe_io import NotRegular, TooLarge, read_regular
 from ..target import targets
-from . import ast
+from . import ast, camera_setting
 from .parsecache import parse_cached
 from .parser import MAX_SOURCE_BYTES, MAX_TOKENS, count_tokens
 from .reserved import name_problem
@@ -41,6 +41,9 @@ SCENE_SETTINGS = {
                      "largest absolute error the scene accepts per output channel"),
     "cost_table": (f"enum({', '.join(costs.names())})", None, costs.DEFAULT_CLASS,
                    "the committed cost table `auto` knobs are resolved with (shadergen/costs)"),
+    "camera": ("camera", None, None,
+               "`{eye: (x, y, z), look_at: (x, y, z)}`, optionally `up`, `roll`, `fov` (45deg), "
+               "`near`, `far`: every technique that reads the camera gets it (docs/camera.md)"),
 }
 
 
@@ -340,6 +343,11 @@ class _Checker:
                 r = self.resolution(st.value)
                 resolution = r or resolution
                 continue
+            if typ == "camera":
+                cam = camera_setting.check(st.value, self.error, self.suggest)
+                if cam is not None:
+                    settings["camera"] = cam
+                continue
             v = Converter(self.error, f"scene setting '{st.name}'", rng,
                           suggest=self.suggest)(st.value, _type(typ))
             if v is not None:
@@ -347,7 +355,11 @@ class _Checker:
         if not used:
             self.warn(f"scene '{s.name}' uses no material", s.span, code="W-empty-scene",
                       hint="add `use <material>`")
-        return ir.Scene(s.name, s.span.file if s.span else "", list(used.values()),
+        mats = list(used.values())
+        if "camera" in settings:
+            mats = camera_setting.apply(settings["camera"], seen["camera"].span, mats,
+                                        resolution, self.error)
+        return ir.Scene(s.name, s.span.file if s.span else "", mats,
                         tnames or sorted(targets()), resolution, settings, s.span,
                         self.frame_outputs(s, used))
 
