@@ -216,11 +216,11 @@ def _strategy(p):
     return one if n == 1 else st.lists(one, min_size=n, max_size=n)
 
 
-# Open findings of this property (docs/precision.md, "Open"), not yet in the list:
-# skin_oily_blinn_phong with light and camera at one point, the normal at the half vector and
-# big_lobe 2048 (1.07e-5 against 1e-5); water_gerstner with amplitude 8 m on a 2 m wavelength
-# (5.06e-5 against 5e-5).
-@pytest.mark.parametrize("technique", ["hair_ward", "skin_cook_torrance", "shadow_dp_pcf"])
+# Findings of this property, fixed, each a declared [stress] case of its technique (run by
+# test_fixed_degenerate_inputs_pass): skin_oily_blinn_phong with light and camera at one point,
+# the normal at the half vector and big_lobe 2048 (1.07e-5 against 1e-5; the lobes from 1 - N.H).
+@pytest.mark.parametrize("technique", ["hair_ward", "skin_cook_torrance", "shadow_dp_pcf",
+                                       "skin_oily_blinn_phong"])
 def test_property_every_uniform_value_in_range_passes_the_stress(technique):
     """Property (hypothesis): any uniform parameter values over the declared ranges, as the
     base of a stress run (planted cases, constants' range ends), pass on every backend."""

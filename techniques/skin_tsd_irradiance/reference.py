@@ -4,13 +4,13 @@ from __future__ import annotations
 
 import numpy as np
 
-from shadergen.reference import reference
+from shadergen.reference import normalize, reference
 
 
 @reference("skin_tsd_irradiance")
 def skin_tsd_irradiance(inputs: dict, params: dict) -> dict:
     t = inputs["texture_normal"].astype(np.float64)
     l = np.asarray(params["light_dir"], np.float64)
-    ndl = np.maximum(t[..., :3] @ (l / np.linalg.norm(l)), 0.0)[..., None]
+    ndl = np.maximum(t[..., :3] @ normalize(l), 0.0)[..., None]    # zero for a zero light_dir
     e = (ndl * np.asarray(params["light_color"]) + np.asarray(params["ambient"])) * t[..., 3:4]
     return {"irradiance": np.concatenate([e, np.zeros_like(e[..., :1])], -1)}
