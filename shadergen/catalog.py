@@ -111,6 +111,9 @@ class Tolerance:
     # the inputs): the frame's chain bound (frame_validate.py); 1 for filters, lerps, blends;
     # "k * param" where it scales with a parameter
     input_gain: float | str = 1.0
+    # true: an error is judged relative above magnitude 1, |c - r| / max(1, |r|), for outputs
+    # far above 1 (metres, HDR): float32's error is relative (the stress always judges so)
+    relative: bool = False
 
     def gain(self, params: dict) -> float:
         if not isinstance(self.input_gain, str):

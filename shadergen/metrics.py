@@ -35,6 +35,7 @@ class Metrics:
     nan: int = 0
     inf: int = 0
     worst: tuple[int, int, int] | None = None   # (x, y, channel) of max_abs
+    relative: bool = False  # max_abs (and what is judged) is |c - r| / max(1, |r|)
 
     @property
     def ok(self) -> bool:
@@ -49,7 +50,8 @@ class Metrics:
                         "max": num(self.ulp_max)},
                 "nonfinite": self.nonfinite, "nan": self.nan, "inf": self.inf,
                 "over_tolerance": self.over, "tolerance": self.tolerance,
-                "worst": list(self.worst) if self.worst else None, "ok": self.ok}
+                "worst": list(self.worst) if self.worst else None, "ok": self.ok,
+                **({"relative": True} if self.relative else {})}
 
 
 def ulp_error(candidate: np.ndarray, reference: np.ndarray) -> np.ndarray:
@@ -74,7 +76,9 @@ def abs_diff(candidate: np.ndarray, reference: np.ndarray, channels: int = 4) ->
 
 
 def compare(candidate: np.ndarray, reference: np.ndarray, tolerance: float,
-            channels: int = 4) -> Metrics:
+            channels: int = 4, relative: bool = False) -> Metrics:
+    """`relative` (a technique's [tolerance] relative = true): the judged error, max_abs and
+    `worst` are |c - r| / max(1, |r|); rmse, PSNR and ULPs stay absolute."""
     c = np.asarray(candidate, np.float64)[..., :channels]
     r = np.asarray(reference, np.float64)[..., :channels]
     if c.shape != r.shape:
@@ -84,6 +88,7 @@ def compare(candidate: np.ndarray, reference: np.ndarray, tolerance: float,
     nan = int(np.count_nonzero(rf & np.isnan(c)))
     inf = int(np.count_nonzero(rf & np.isinf(c)))
     diff = np.where(both, np.abs(c - r), 0.0)
+    judged = diff / np.maximum(1.0, np.abs(np.where(both, r, 0.0))) if relative else diff
     if diff.size == 0:
         return Metrics(0.0, 0.0, 0.0, 0, 0.0, tolerance)
     rel = diff / np.maximum(np.abs(np.where(rf, r, 0.0)), REL_FLOOR)
@@ -93,24 +98,25 @@ def compare(candidate: np.ndarray, reference: np.ndarray, tolerance: float,
     ulp = ulp_error(c[both], r[both])
     p50, p99, umax = (np.percentile(ulp, [50, 99]).tolist() + [float(ulp.max())]) \
         if ulp.size else (0.0, 0.0, 0.0)
-    bad = (diff > tolerance) | (rf & ~np.isfinite(c))
+    bad = (judged > tolerance) | (rf & ~np.isfinite(c))
     per_pixel = bad.any(axis=-1) if bad.ndim == 3 else bad
-    flat = int(np.argmax(np.where(rf & ~np.isfinite(c), np.inf, diff)))
+    flat = int(np.argmax(np.where(rf & ~np.isfinite(c), np.inf, judged)))
     idx = np.unravel_index(flat, diff.shape)
     worst = (int(idx[1]), int(idx[0]), int(idx[2]) if len(idx) == 3 else 0) \
         if diff.ndim >= 2 else None
-    return Metrics(max_abs=float(diff.max()), rmse=rmse, max_rel=float(rel.max()),
+    return Metrics(max_abs=float(judged.max()), rmse=rmse, max_rel=float(rel.max()),
                    nonfinite=nan + inf, over=float(np.mean(per_pixel)), tolerance=tolerance,
                    psnr=psnr, ulp_p50=float(p50), ulp_p99=float(p99), ulp_max=float(umax),
-                   nan=nan, inf=inf, worst=worst)
+                   nan=nan, inf=inf, worst=worst, relative=relative)
 
 
-def compare_pair(a: np.ndarray, b: np.ndarray, tolerance: float, channels: int = 4) -> Metrics:
+def compare_pair(a: np.ndarray, b: np.ndarray, tolerance: float, channels: int = 4,
+                 relative: bool = False) -> Metrics:
     """Two backends against each other: `compare(a, b)`, except that a NaN/Inf on either
     side where the other is finite counts (the backends disagree about it). The way back
     needs only those counts and the pixels over tolerance, not a second full compare (its
     percentiles and ULP arrays cost as much as the first)."""
-    m = compare(a, b, tolerance, channels)
+    m = compare(a, b, tolerance, channels, relative)
     x = np.asarray(a, np.float64)[..., :channels]
     y = np.asarray(b, np.float64)[..., :channels]
     if x.size == 0:
@@ -121,7 +127,10 @@ def compare_pair(a: np.ndarray, b: np.ndarray, tolerance: float, channels: int =
     m.inf += inf
     m.nonfinite += nan + inf
     # max(abs_diff(a, b), abs_diff(b, a)): |a - b| where both are finite, inf where one is
-    both_ways = np.where(xf & yf, np.abs(np.where(xf & yf, x - y, 0.0)),
+    both = xf & yf
+    scale = np.maximum(1.0, np.maximum(np.abs(np.where(both, x, 0.0)),
+                                       np.abs(np.where(both, y, 0.0)))) if relative else 1.0
+    both_ways = np.where(both, np.abs(np.where(both, x - y, 0.0)) / scale,
                          np.where(xf != yf, np.inf, 0.0))
     both_ways = both_ways.max(axis=-1) if both_ways.ndim == 3 else both_ways
     m.over = float(np.mean(both_ways > tolerance))

@@ -20,6 +20,7 @@ from .inputs import make_inputs
 from .metrics import Metrics, compare, compare_pair
 from .pack import Pack, PackEntry
 from .plan import Variant, uniform_name
+from .received import as_float32
 from .reference import REFERENCES
 from .runners import BackendUnavailable, RunRequest, get_runner
 from .runners.base import EXACT_FILTERING, CompileError
@@ -172,7 +173,8 @@ def coarsest(bits) -> int | None:
 
 
 def param_values(v: Variant) -> dict:
-    return {k: p.value for k, p in v.params.items()}
+    """The variant's parameter values as its shader receives them (float32: received.py)."""
+    return as_float32(v.technique, {k: p.value for k, p in v.params.items()})
 
 
 def request_for(v: Variant, source: str, inputs: dict, size: tuple[int, int],
@@ -260,7 +262,8 @@ def _run_backend(e: PackEntry, inputs, size, ref, device: str | None,
     tol = _tolerance(v.technique.tolerance.max_abs, budget)
 
     def against_reference(out):
-        return {o.name: compare(out[o.name], ref[o.name], tol, o.channels)
+        return {o.name: compare(out[o.name], ref[o.name], tol, o.channels,
+                                v.technique.tolerance.relative)
                 for o in v.technique.outputs.values()}
 
     r = BackendResult(v.target.name, "ok", "", runner.describe(), against_reference(exact),
@@ -327,7 +330,7 @@ def validate_case(entries: list[PackEntry], size: tuple[int, int], seed: int = 0
             for o in t.outputs.values():
                 case.cross[f"{a.target}~{b.target}:{o.name}"] = compare_pair(
                     a.outputs[o.name], b.outputs[o.name], _tolerance(t.tolerance.cross, budget),
-                    o.channels)
+                    o.channels, t.tolerance.relative)
     return case
 
 

@@ -19,6 +19,7 @@ import numpy as np
 
 from ..catalog import PARAM_COMPONENTS, Param, Technique
 from ..inputs import quantize
+from ..received import as_float32
 from .domain import ROLES, TINY, Domain, texel
 
 
@@ -74,19 +75,6 @@ def constant_edges(t: Technique, base: dict) -> list[tuple[str, dict]]:
             value = v if n == 1 else [v] * n
             if value != base[name]:
                 out.append((f"{name}={v:g}", {**base, name: value}))
-    return out
-
-
-def as_float32(t: Technique, params: dict) -> dict:
-    """`params` with every float component rounded to float32: what a shader receives, so
-    the reference computes with the same values (at t = 600 s a decimal speed's rounding
-    alone moves a wave's phase by 2e-4 rad)."""
-    out = dict(params)
-    for n, p in t.params.items():
-        if p.type in ("float", "vec2", "vec3", "vec4", "color") and n in out:
-            v = out[n]
-            out[n] = [float(np.float32(c)) for c in v] if isinstance(v, (list, tuple)) \
-                else float(np.float32(v))
     return out
 
 
