@@ -36,10 +36,17 @@ class Metrics:
     inf: int = 0
     worst: tuple[int, int, int] | None = None   # (x, y, channel) of max_abs
     relative: bool = False  # max_abs (and what is judged) is |c - r| / max(1, |r|)
+    # False: measured and reported, not judged (a precision mode no specification bounds:
+    # precision_modes.gated); `within` still says whether it met the tolerance
+    gated: bool = True
+
+    @property
+    def within(self) -> bool:
+        return self.nonfinite == 0 and self.max_abs <= self.tolerance
 
     @property
     def ok(self) -> bool:
-        return self.nonfinite == 0 and self.max_abs <= self.tolerance
+        return self.within or not self.gated
 
     def to_json(self) -> dict:
         def num(x):    # JSON has no inf/nan
@@ -51,7 +58,8 @@ class Metrics:
                 "nonfinite": self.nonfinite, "nan": self.nan, "inf": self.inf,
                 "over_tolerance": self.over, "tolerance": self.tolerance,
                 "worst": list(self.worst) if self.worst else None, "ok": self.ok,
-                **({"relative": True} if self.relative else {})}
+                **({"relative": True} if self.relative else {}),
+                **({} if self.gated else {"gated": False, "within": self.within})}
 
 
 def ulp_error(candidate: np.ndarray, reference: np.ndarray) -> np.ndarray:

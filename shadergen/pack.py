@@ -12,7 +12,7 @@ import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from . import __version__, binaries, ir, jsonfmt
+from . import __version__, binaries, ir, jsonfmt, precision_modes
 from .atomic import Reuse, Written, write_folder, write_if_changed
 from .bindings import interface
 from .catalog import techniques
@@ -89,6 +89,7 @@ class Pack:
     source_file: str = ""
     error_budget: float | None = None    # the scene's, tightening every tolerance
     frame: dict | None = None            # frame.Frame.to_json() with each pass's programs
+    precision: str = "high"              # the scene's precision mode (precision_modes.py)
 
     @property
     def support(self) -> dict[str, str]:
@@ -124,6 +125,8 @@ class Pack:
         }
         if self.frame is not None:
             m["frame"] = self.frame
+        m["precision"] = precision_modes.manifest(
+            self.precision, [targets()[n] for n in m["targets"]])
         return m
 
 
@@ -163,7 +166,7 @@ def build_pack(plan: Plan, entry=None) -> Pack:
     entry = entry or (lambda v: PackEntry(v, render_variant(v)))
     return Pack(plan.scene.name, plan.scene.resolution, [entry(v) for v in plan.variants],
                 Path(plan.scene.file).name, plan.scene.settings.get("error_budget"),
-                _frame_json(plan))
+                _frame_json(plan), plan.scene.settings.get("precision", "high"))
 
 
 def _manifest_of(folder: Path) -> dict | None:
@@ -384,6 +387,7 @@ def load_pack(folder: Path) -> Pack:
     budget = m.get("error_budget")
     if budget is not None and not (type(budget) in (int, float) and 0 < budget <= 1):
         raise _pack_error(mpath, f"error_budget {budget!r} is not a number in (0, 1]")
+    mode = _precision_of(mpath, m)
     cat, tgt, entries, root = techniques(), targets(), [], mpath.parent.resolve()
     for vj in m["variants"]:
         if not isinstance(vj, dict) or not all(
@@ -401,7 +405,7 @@ def load_pack(folder: Path) -> Pack:
             raise _pack_error(mpath, f"source {shown(vj['file'])} lies outside the pack")
         t = cat[vj["technique"]]
         v = Variant(vj["material"], vj["slot"], t, tgt[vj["target"]],
-                    _checked_params(mpath, vj, t))
+                    _checked_params(mpath, vj, t), precision=mode)
         try:
             src = read_regular(path, MAX_PACK_SOURCE_BYTES).decode("utf-8")
         except (NotRegular, TooLarge) as e:
@@ -445,4 +449,22 @@ def load_pack(folder: Path) -> Pack:
     frame = m.get("frame")
     if frame is not None and not isinstance(frame, dict):
         raise _pack_error(mpath, "frame is not an object")
-    return Pack(m["scene"], tuple(res), entries, m.get("source", ""), budget, frame)
+    return Pack(m["scene"], tuple(res), entries, m.get("source", ""), budget, frame, mode)
+
+
+def _precision_of(mpath: Path, m: dict) -> str:
+    """The pack's precision mode: its manifest's "precision" entry must be what this
+    shadergen writes for that mode (a host builds and stores by it)."""
+    p = m.get("precision")
+    if p is None:              # written before packs carried the mode: high
+        return "high"
+    mode = p.get("mode") if isinstance(p, dict) else None
+    if mode not in precision_modes.MODES:
+        raise _pack_error(mpath, f"precision {shown(str(mode))} is not one of "
+                                 f"{', '.join(precision_modes.MODES)}")
+    names = m.get("targets") if isinstance(m.get("targets"), list) else []
+    want = precision_modes.manifest(mode, [targets()[n] for n in names if n in targets()])
+    if p != want:
+        raise _pack_error(mpath, f"precision entry differs from what this shadergen writes "
+                                 f"for mode {mode}")
+    return mode

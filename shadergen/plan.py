@@ -23,6 +23,7 @@ class Variant:
     target: Target
     params: dict[str, ir.ParamValue]
     span: Span | None = None
+    precision: str = "high"      # the scene's precision mode (precision_modes.py)
 
     @property
     def entry(self) -> str:
@@ -156,12 +157,14 @@ def make_plan(scene: ir.Scene, only_targets: list[str] | None = None) -> Plan:
     cat, tgt = techniques(), targets()
     frame = build_frame(scene)
     names = [t for t in scene.targets if only_targets is None or t in only_targets]
-    variants = [Variant(m.name, u.slot, cat[u.technique], tgt[t], u.params, u.span)
+    mode = scene.settings.get("precision", "high")
+    variants = [Variant(m.name, u.slot, cat[u.technique], tgt[t], u.params, u.span, mode)
                 for m in scene.materials for u in m.uses for t in names]
     for name, span in _scene_passes(scene):
         t = cat[name]
         defaults = {n: ir.ParamValue(n, p.type, p.default) for n, p in t.params.items()}
-        variants += [Variant(SCENE_PASS, t.slot, t, tgt[tn], defaults, span) for tn in names]
+        variants += [Variant(SCENE_PASS, t.slot, t, tgt[tn], defaults, span, mode)
+                     for tn in names]
     # a target emits only the techniques it has a form of (Target.emits): the rest is noted
     notes = []
     for tn in names:

@@ -20,11 +20,13 @@ from .inputs import make_inputs
 from .metrics import Metrics, compare, compare_pair
 from .pack import Pack, PackEntry
 from .plan import Variant, uniform_name
+from . import precision_modes
 from .received import as_float32
 from .reference import REFERENCES
 from .runners import BackendUnavailable, RunRequest, get_runner
 from .runners.base import EXACT_FILTERING, CompileError
 from .runners.isolated import IsolationFailure, isolated_runner, start_workers
+from .target import targets as all_targets
 
 
 @dataclass
@@ -188,7 +190,7 @@ def request_for(v: Variant, source: str, inputs: dict, size: tuple[int, int],
         formats={n: i.format for n, i in v.technique.inputs.items()},
         uniforms={uniform_name(p.name): (p.type, p.value) for p in v.uniforms},
         outputs=list(v.technique.outputs),
-        options=list(v.target.options.get("build_options", [])),
+        options=precision_modes.build_options(v.target, v.precision),
         # a compute pass is asked for as one; otherwise the runner tells from the source, so
         # a pack file is run as what it is
         stage="comp" if v.stage == "comp" else "")
@@ -241,8 +243,9 @@ def _run_backend(e: PackEntry, inputs, size, ref, device: str | None,
         stale = _stale(e)
         if stale:
             return BackendResult(v.target.name, "error", stale, runner.describe(), file=v.file)
-        hardware = runner.run(req)
-        exact = runner.run(replace(req, defines=[EXACT_FILTERING])) if linear else hardware
+        hardware = _stored(v, runner.run(req))
+        exact = _stored(v, runner.run(replace(req, defines=[EXACT_FILTERING]))) if linear \
+            else hardware
         bits = coarsest(runner.subtexel_bits(i.format) for i in v.technique.inputs.values()
                         if i.filter == "linear") if linear else None
     except BackendUnavailable as err:   # the tool compiling what it ships is missing
@@ -259,11 +262,15 @@ def _run_backend(e: PackEntry, inputs, size, ref, device: str | None,
                              f"run failed: {type(err).__name__}: {err}", runner.describe(),
                              seconds=time.perf_counter() - t0, file=v.file)
     seconds = time.perf_counter() - t0
-    tol = _tolerance(v.technique.tolerance.max_abs, budget)
+    tol = precision_modes.tolerance(_tolerance(v.technique.tolerance.max_abs, budget),
+                                    v.precision)
+    relative = precision_modes.judged_relative(v.technique.tolerance.relative, v.precision)
+
+    gated = precision_modes.gated(v.precision, v.target)
 
     def against_reference(out):
-        return {o.name: compare(out[o.name], ref[o.name], tol, o.channels,
-                                v.technique.tolerance.relative)
+        return {o.name: replace(compare(out[o.name], ref[o.name], tol, o.channels, relative),
+                                gated=gated)
                 for o in v.technique.outputs.values()}
 
     r = BackendResult(v.target.name, "ok", "", runner.describe(), against_reference(exact),
@@ -273,6 +280,12 @@ def _run_backend(e: PackEntry, inputs, size, ref, device: str | None,
     gated = list(r.metrics.values()) + (list(r.hardware.values()) if r.hardware_gated else [])
     r.status = "ok" if all(m.ok for m in gated) else "fail"
     return r
+
+
+def _stored(v: Variant, outputs: dict) -> dict:
+    """The outputs as the host stores them in the variant's precision mode (medium: float16)."""
+    return {n: precision_modes.store(a, v.technique.outputs[n].format, v.precision)
+            if n in v.technique.outputs else a for n, a in outputs.items()}
 
 
 def _groups(pack: Pack, targets: list[str] | None) -> dict[tuple[str, str], list[PackEntry]]:
@@ -303,7 +316,8 @@ def validate_case(entries: list[PackEntry], size: tuple[int, int], seed: int = 0
     if t.name not in REFERENCES:
         case.error = f"no float64 reference registered for technique {t.name!r}"
         return case
-    case.inputs = make_inputs(t.inputs, size, seed)
+    case.inputs = {n: precision_modes.store(a, t.inputs[n].format, v.precision)
+                   for n, a in make_inputs(t.inputs, size, seed).items()}   # as stored
     try:
         case.reference = REFERENCES[t.name](case.inputs, param_values(v))
     except Exception as err:   # a reference bug must not hide the other cases' results
@@ -328,9 +342,15 @@ def validate_case(entries: list[PackEntry], size: tuple[int, int], seed: int = 0
     for i, a in enumerate(ran):
         for b in ran[i + 1:]:
             for o in t.outputs.values():
-                case.cross[f"{a.target}~{b.target}:{o.name}"] = compare_pair(
-                    a.outputs[o.name], b.outputs[o.name], _tolerance(t.tolerance.cross, budget),
-                    o.channels, t.tolerance.relative)
+                m = compare_pair(
+                    a.outputs[o.name], b.outputs[o.name],
+                    precision_modes.cross_tolerance(_tolerance(t.tolerance.cross, budget),
+                                                    v.precision),
+                    o.channels, precision_modes.judged_relative(t.tolerance.relative,
+                                                                v.precision))
+                m.gated = all(precision_modes.gated(v.precision, all_targets()[n])
+                              for n in (a.target, b.target))
+                case.cross[f"{a.target}~{b.target}:{o.name}"] = m
     return case
 
 

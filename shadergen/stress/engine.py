@@ -28,6 +28,8 @@ import numpy as np
 from ..catalog import Technique
 from ..inputs import make_inputs, quantize
 from ..plan import uniform_name
+from .. import precision_modes
+from ..precision_modes import MODES   # the scene's `precision` (docs/precision.md)
 from ..reference import REFERENCES
 from ..runners import BackendUnavailable, CompileError, get_runner
 from ..runners.base import EXACT_FILTERING, RunRequest
@@ -35,8 +37,6 @@ from .cases import Plant, param_sets, plant_inputs, plants
 from .domain import domain_of
 
 DEFAULT_SIZE = (32, 32)
-MODES = ("high", "medium", "fast")   # the scene's `precision` (docs/precision.md)
-HALF_EPS = 2.0 ** -11                # binary16's relative rounding bound (IEEE 754, p = 11)
 BACKWARD_SAMPLES = 8          # reference evaluations spanning a backward-error interval
 
 
@@ -172,8 +172,7 @@ def stress_technique(t: Technique, variants: dict, base: dict, count: int = 8, s
     a compile failure fails."""
     if mode not in MODES:
         raise ValueError(f"precision {mode!r}: one of {', '.join(MODES)}")
-    if mode == "fast":
-        defines = tuple(defines) + ("SG_FAST",)
+    defines = tuple(defines) + tuple(precision_modes.defines(mode))
     t0 = time.perf_counter()
     size = tuple(size or (max(DEFAULT_SIZE[0], t.min_size[0]), max(DEFAULT_SIZE[1], t.min_size[1])))
     where = where or t.name
@@ -219,9 +218,7 @@ def stress_technique(t: Technique, variants: dict, base: dict, count: int = 8, s
                              uniforms={uniform_name(p.name): (p.type, params[p.name])
                                        for p in v.uniforms},
                              outputs=list(t.outputs),
-                             options=list(v.target.options.get("build_options", [])) +
-                             (list(v.target.options.get("fast_build_options", []))
-                              if mode == "fast" else []),
+                             options=precision_modes.build_options(v.target, mode),
                              stage="comp" if v.stage == "comp" else "",
                              defines=list(defines) +
                              ([EXACT_FILTERING] if t.filters_linearly else []))
@@ -242,7 +239,8 @@ def stress_technique(t: Technique, variants: dict, base: dict, count: int = 8, s
                                             case=_case_at(cases, x, y),
                                             texels=_texels(t, inputs, x, y), count=nf,
                                             seed=seed))
-            tol = t.tolerance.max_abs + (HALF_EPS if mode == "medium" else 0.0)
+            tol = precision_modes.tolerance(t.tolerance.max_abs, mode)
+            gated = {n: precision_modes.gated(mode, variants[n][0].target) for n in outs}
             for name, out in outs.items():
                 res.values += out[o.name][..., :o.channels].size
                 bad = int(np.count_nonzero(~np.isfinite(out[o.name][..., :o.channels])))
@@ -251,7 +249,7 @@ def stress_technique(t: Technique, variants: dict, base: dict, count: int = 8, s
                                   cases, inputs, seed, domain.ranges.get(o.name),
                                   interval=lo_hi_ref[o.name] if lo_hi_ref else None)
                 res.worst[name] = max(res.worst.get(name, 0.0), worst)
-                if f and mode != "fast":
+                if f and gated[name]:
                     res.failures.append(f)
                 elif f:
                     res.fast_findings.append(f)
@@ -259,12 +257,11 @@ def stress_technique(t: Technique, variants: dict, base: dict, count: int = 8, s
             for i, a in enumerate(names):
                 for b in names[i + 1:]:
                     f, _ = _judge(*args, f"{a}~{b}", o.name, outs[a][o.name], outs[b][o.name],
-                                  t.tolerance.cross + (2 * HALF_EPS if mode == "medium"
-                                                       else 0.0),
+                                  precision_modes.cross_tolerance(t.tolerance.cross, mode),
                                   o.channels, cases, inputs, seed,
                                   pair=True,
                                   interval=lo_hi_ref[o.name] if lo_hi_ref else None)
-                    if f and mode != "fast":
+                    if f and gated[a] and gated[b]:
                         res.failures.append(f)
     res.seconds = time.perf_counter() - t0
     return res
