@@ -69,8 +69,21 @@ def main(argv=None) -> int:
     chosen = api.run_reference("hair_ward_selected", h)["color"]
     _save("hair_light_select", [_panel(sel["selection"][..., :1].repeat(3, -1) / 7.0)])
     _save("hair_ward_selected", [_panel(given), _panel(chosen, given)])
+    water_normals(size)
     return 0
 
 
 if __name__ == "__main__":
     raise SystemExit(main())
+
+
+def water_normals(size) -> None:
+    """Slide 84's normal sources: the blended moving maps (and the FFT ocean's, once its
+    chain is there), each with the water pass shaded by it."""
+    inp = api.default_inputs("water_normal_blend", size)
+    blend = api.run_reference("water_normal_blend", inp)["normal"]
+    surf = api.default_inputs("water_surface", size)
+    shaded = api.run_reference("water_surface", surf | {"normal": blend})["color"]
+    unit = np.array([-1.0, 1.0])                          # normals shown as 0.5 + 0.5 n
+    _save("water_normal_blend", [_panel(inp["normal"], unit), _panel(blend, unit),
+                                 _panel(shaded)])
