@@ -11,6 +11,7 @@ import numpy as np
 from shadergen import api
 from shadergen.report import Display, write_png
 from shadergen.tables.skin import TSD_PASSES
+from shadergen.tables.water_fft import FFT_PASSES, FFT_SIZE
 
 IMG = Path(__file__).resolve().parents[1] / "docs" / "img"
 
@@ -78,8 +79,8 @@ if __name__ == "__main__":
 
 
 def water_normals(size) -> None:
-    """Slide 84's normal sources: the blended moving maps (and the FFT ocean's, once its
-    chain is there), each with the water pass shaded by it."""
+    """Slide 84's normal sources: the blended moving maps and the FFT ocean, each with the
+    water pass shaded by it."""
     inp = api.default_inputs("water_normal_blend", size)
     blend = api.run_reference("water_normal_blend", inp)["normal"]
     surf = api.default_inputs("water_surface", size)
@@ -87,3 +88,32 @@ def water_normals(size) -> None:
     unit = np.array([-1.0, 1.0])                          # normals shown as 0.5 + 0.5 n
     _save("water_normal_blend", [_panel(inp["normal"], unit), _panel(blend, unit),
                                  _panel(shaded)])
+
+    # the FFT ocean: spectrum, the 12 butterfly passes, the normal pass, the water pass
+    sp = api.run_reference("water_fft_spectrum", api.default_inputs("water_fft_spectrum", size))
+    field, stage, states = sp["spectrum"], sp["stage"], []
+    for _ in range(FFT_PASSES):
+        out = api.run_reference("water_fft_butterfly", {"field": field, "stage": stage})
+        field, stage = out["result"], out["next_stage"]
+        states.append(field)
+    n = FFT_SIZE
+
+    def tile(f):                                          # the N x N texels enlarged
+        return np.kron(f[:n, :n], np.ones((size[1] // n, size[0] // n, 1)))
+
+    def log_mag(f):                                       # log |c1| of a spectrum, grey
+        m = np.log10(np.hypot(f[..., 0], f[..., 1]) + 1e-6)[..., None]
+        return ((m - m.min()) / (m.max() - m.min())).repeat(3, -1)
+
+    # the spectrum with the zero frequency moved to the centre (np.fft.fftshift)
+    centred = np.fft.fftshift(sp["spectrum"][:n, :n], axes=(0, 1))
+    _save("water_fft_spectrum", [_panel(tile(log_mag(centred)), np.ones(1)),
+                                 _panel(tile(sp["spectrum"])[..., :1].repeat(3, -1))])
+    rows = [tile(states[k])[..., :1].repeat(3, -1) for k in (2, 5, 11)]
+    _save("water_fft_butterfly", [_panel(r) for r in rows])
+    tile = tile(field)
+    ocean = api.run_reference("water_fft_normal", api.default_inputs("water_fft_normal", size)
+                              | {"field": field})["normal"]
+    shaded = api.run_reference("water_surface", surf | {"normal": ocean})["color"]
+    _save("water_fft_ocean", [_panel(tile[..., :1].repeat(3, -1)), _panel(ocean, unit),
+                              _panel(shaded)])

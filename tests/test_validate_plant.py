@@ -70,8 +70,14 @@ def plant_nan(entry: PackEntry) -> str:
     return "".join(lines)
 
 
+def _size(*entries: PackEntry) -> tuple[int, int]:
+    """SIZE, or larger where a technique declares a larger min_size (the FFT field)."""
+    need = [e.variant.technique.min_size for e in entries]
+    return tuple(max([SIZE[i]] + [n[i] for n in need]) for i in (0, 1))
+
+
 def _validate(*entries: PackEntry):
-    return validate_pack(Pack("plant", SIZE, list(entries)), SIZE)
+    return validate_pack(Pack("plant", _size(*entries), list(entries)), _size(*entries))
 
 
 def _baseline(technique: str, target: str) -> PackEntry:
@@ -95,7 +101,7 @@ def test_a_wrong_constant_in_one_backend_fails_validation(tmp_path, technique, t
     else:
         pytest.fail(f"no planted constant was detected ({'; '.join(tried)})")
     # The same plant, made by hand in a pack on disk, fails the CLI with exit 1 ...
-    dest = write_pack(Pack("plant", SIZE, [clean]), tmp_path / "plant")
+    dest = write_pack(Pack("plant", _size(clean), [clean]), tmp_path / "plant")
     assert CliRunner().invoke(main, ["validate", str(dest)]).exit_code == 0
     (dest / clean.variant.file).write_text(planted.source, encoding="utf-8")
     if binaries.declared(clean.variant.target):     # and its module compiled again, as a

@@ -11,8 +11,9 @@ from shadergen.testing import EXAMPLES, require_runner
 def test_the_example_scene_validates():
     for t in targets().values():
         require_runner(t.runner)
-    report = api.validate_file(EXAMPLES / "water.sg", size=(64, 48))
+    report = api.validate_file(EXAMPLES / "water.sg", size=(64, 64))   # the FFT field: 64x64
     assert report.ok, report.failures
     assert {c.technique for c in report.cases} == {
         "water_gerstner", "water_rgbm_encode", "water_rgbm_decode", "water_surface",
-        "water_underwater", "water_caustics", "water_swamp"}
+        "water_underwater", "water_caustics", "water_swamp", "water_normal_blend",
+        "water_fft_spectrum", "water_fft_butterfly", "water_fft_normal"}
