@@ -1,0 +1,88 @@
+"""The Navier-Stokes splash grid's pressure solve and projection (seed slide 84; Stam 1999,
+Harris GPU Gems 1 ch. 38): the declared step count, the chain advect -> 20 Jacobi iterations
+-> projection on every backend against the chained float64 reference, and what the solve is
+for: the projection takes most of the splashes' divergence out. The chain runs in the frame:
+examples/frame.sg (`validate --frame`; tests/test_frame*.py)."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from shadergen import api
+from shadergen.catalog import techniques
+from shadergen.reference.water_ns import divergence
+from shadergen.tables.water_ns import NS_JACOBI_ITERATIONS
+from shadergen.target import targets
+from shadergen.testing import require_runner
+
+N = NS_JACOBI_ITERATIONS
+
+
+def test_the_step_count_is_declared_once_and_read_by_the_projection():
+    """20 Jacobi iterations: the technique's repeat, the table the inputs read, and the kind
+    the projection reads (the last iteration's) agree."""
+    cat = techniques()
+    assert N == 20 and cat["water_ns_jacobi"].repeat == N
+    assert cat["water_ns_jacobi"].repeat_scale == 1.0
+    assert cat["water_ns_project"].inputs["state"].kind == f"water_ns_jacobi{N}"
+    assert cat["water_ns_jacobi"].outputs["state"].provides_for(N) == f"water_ns_jacobi{N}"
+
+
+def _chain(run, size=(40, 32)):
+    """advect -> N Jacobi iterations -> project, each pass fed the one before's output."""
+    state = run("water_ns_advect", api.default_inputs("water_ns_advect", size))["state"]
+    states = [state]
+    for _ in range(N):
+        state = run("water_ns_jacobi", {"state": state})["state"]
+        states.append(state)
+    vel = run("water_ns_project", {"state": state})["velocity"]
+    return states, vel
+
+
+def _ref(name, inputs):
+    return api.run_reference(name, inputs)
+
+
+def test_each_iteration_takes_more_divergence_out():
+    """The reference chain on a 64x64 grid: the projection after k iterations leaves less of
+    the splashes' divergence the larger k (measured L1 share: 0.77 after 5, 0.64 after 10,
+    0.49 after 20; 0.36 after 40, 0.11 converged: Jacobi removes short wavelengths first,
+    and the half-central divergence never vanishes entirely against the 5-point Laplacian,
+    GPU Gems 1 ch. 38's known mismatch), and every iteration lowers the Poisson residual."""
+    from shadergen.reference.water_ns import project
+    states, vel = _chain(_ref, (64, 64))
+    div0 = np.abs(divergence(states[0])).sum()
+    assert div0 > 1.0
+    left = [np.abs(divergence(project(s, s[..., 2]))).sum() / div0 for s in states]
+    assert all(b < a for a, b in zip(left, left[1:]))
+    assert left[N] < 0.55, left[N]
+    assert np.abs(divergence(vel)).sum() / div0 == pytest.approx(left[N], abs=1e-9)
+    res = []
+    for s in states[1:]:
+        p = s[..., 2]
+        pad = np.pad(p, 1, mode="edge")
+        lap = pad[1:-1, :-2] + pad[1:-1, 2:] + pad[:-2, 1:-1] + pad[2:, 1:-1] - 4 * p
+        res.append(np.abs(lap - divergence(s)).sum())
+    assert all(b < a for a, b in zip(res, res[1:]))
+    assert vel[..., 3].max() == N
+
+
+@pytest.mark.parametrize("backend", sorted(targets()))
+def test_the_chain_matches_the_chained_reference(backend):
+    """Each backend's chain against the reference chain: float32 rounding of each iteration
+    (water_ns_jacobi's tolerance, 2e-6) adds at most once per iteration, because an
+    iteration's pressure part averages (coefficients 4 x 1/4: it never amplifies an error),
+    so the chain stays within (N + 2) x 2e-6 of the reference; the iteration count reaches
+    alpha exactly."""
+    require_runner(targets()[backend].runner)
+
+    def run(name, inputs):
+        return api.run_technique(name, inputs, backend=backend)
+
+    states, vel = _chain(run)
+    rstates, rvel = _chain(_ref)
+    for k, (s, r) in enumerate(zip(states, rstates)):
+        assert np.abs(s - r).max() <= 2e-5 + k * 2e-6, (k, np.abs(s - r).max())
+    assert np.abs(vel - rvel).max() <= 2e-5 + (N + 2) * 2e-6
+    assert np.all(vel[..., 3] == N)
+    assert np.abs(vel[..., :2] - states[0][..., :2]).max() > 1e-2     # it does project
