@@ -23,7 +23,8 @@ def face_direction(k: int, s: np.ndarray, t: np.ndarray) -> np.ndarray:
 
 def sky(d: np.ndarray) -> np.ndarray:
     y = d[..., 1:2]
-    up = np.sqrt(np.clip(y, 0.0, 1.0))
+    up = np.clip((y + 0.1) / 1.1, 0.0, 1.0)
+    up = up * up * (3 - 2 * up)            # smooth (C1) everywhere: no kink at the horizon
     air = np.array([0.9, 0.85, 0.75]) * (1 - up) + np.array([0.25, 0.45, 0.85]) * up
     t = np.clip((y + 0.1) / 0.15, 0.0, 1.0)
     ground = np.array([0.15, 0.13, 0.1])
