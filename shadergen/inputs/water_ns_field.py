@@ -6,8 +6,9 @@ centred at the camera's x, z (0, 4), 32 m wide (water_ns_advect's `extent`).
 - water_ns_splats: the splash list (shadergen/tables/water_ns.py SPLASHES) in its first texels;
 - water_ns_prev, water_ns_advected, water_ns_jacobi{n}, water_ns_velocity: around each
   splash a Gaussian ring of outflow and swirl (rg, m/s) and a pressure bump (b), as a few
-  steps of splashing leave them; b is 0 for the advected field, the bump scaled by
-  1 - 0.8^n after n Jacobi iterations (a = n), whole for the projected one.
+  steps of splashing leave them; the advected field carries 0.8 of the bump (last step's
+  pressure, the warm start), n Jacobi iterations (a = n) 1 - 0.2 x 0.8^n of it, the
+  projected field all of it.
 """
 from __future__ import annotations
 
@@ -63,12 +64,12 @@ def water_ns_velocity(w, h, rng):
 
 @generator("water_ns_advected")
 def water_ns_advected(w, h, rng):
-    return _state(w, h, 0.0, 0)
+    return _state(w, h, 0.8, 0)
 
 
 def _jacobi(n: int):
     def gen(w, h, rng):
-        return _state(w, h, 1.0 - 0.8 ** n, n)
+        return _state(w, h, 1.0 - 0.2 * 0.8 ** n, n)
     gen.__qualname__ = f"water_ns_jacobi{n}"
     return gen
 

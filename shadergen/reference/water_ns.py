@@ -8,9 +8,11 @@ formulas, never from the templates:
   along j (row j = texel row j). Velocity in m/s (world x, z), pressure in (m/s) cells;
 - semi-Lagrangian advection: u(x) = exp(-damping dt) u_prev(x - dt u_prev(x) / cell), both
   samples bilinear with texel centres at +0.5;
-- splashes: Gaussian impulses u += exp(-|x - c|^2 / r^2) (v + plunge (x - c) / r);
+- splashes: u += exp(-|x - c|^2 / r^2) (v + plunge (x - c) / r - u), the object's velocity
+  and outward push imposed under a Gaussian of its radius;
 - pressure: N Jacobi iterations of the 5-point Poisson equation lap p = div u, with div by
-  half central differences, p_0 = 0; projection u -= grad p (half central differences);
+  half central differences, p_0 = last step's pressure (a warm start); projection
+  u -= grad p (half central differences);
 - boundary: every lookup clamps to the edge (np.pad "edge"), a zero-gradient, open
   boundary for velocity and pressure alike (what a texture's clamp-to-edge fetch gives).
 """

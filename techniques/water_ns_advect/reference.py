@@ -16,7 +16,8 @@ def water_ns_advect(inputs: dict, params: dict) -> dict:
     cell = cell_size(params["extent"], h, w)
     x, y = np.meshgrid(np.arange(w) + 0.5, np.arange(h) + 0.5)
     pos = np.stack([x, y], -1) + np.asarray(params["camera_motion"], float) / cell
-    u0 = sample_texel(prev, pos)[..., :2]
+    last = sample_texel(prev, pos)
+    u0 = last[..., :2]
     dt = params["dt"]
     u = np.exp(-params["damping"] * dt) * sample_texel(prev, pos - dt * u0 / cell)[..., :2]
     eye = np.asarray(params["eye"], float)
@@ -26,6 +27,5 @@ def water_ns_advect(inputs: dict, params: dict) -> dict:
         c, r, plunge, v = s[0, k, :2], max(s[0, k, 2], 1e-3), s[0, k, 3], s[1, k, :2]
         d = xz - c
         g = np.exp(-np.sum(d * d, -1) / (r * r))[..., None]
-        u = u + g * (v + plunge * d / r)
-    zero = np.zeros((h, w, 1))
-    return {"state": np.concatenate([u, zero, zero], -1)}
+        u = u + g * (v + plunge * d / r - u)
+    return {"state": np.concatenate([u, last[..., 2:3], np.zeros((h, w, 1))], -1)}

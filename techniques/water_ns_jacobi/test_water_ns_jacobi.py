@@ -28,9 +28,13 @@ def test_the_step_count_is_declared_once_and_read_by_the_projection():
     assert cat["water_ns_jacobi"].outputs["state"].provides_for(N) == f"water_ns_jacobi{N}"
 
 
-def _chain(run, size=(40, 32)):
-    """advect -> N Jacobi iterations -> project, each pass fed the one before's output."""
+def _chain(run, size=(40, 32), cold=False):
+    """advect -> N Jacobi iterations -> project, each pass fed the one before's output
+    (cold: from pressure 0 instead of the warm start)."""
     state = run("water_ns_advect", api.default_inputs("water_ns_advect", size))["state"]
+    if cold:
+        state = state.copy()
+        state[..., 2] = 0.0
     states = [state]
     for _ in range(N):
         state = run("water_ns_jacobi", {"state": state})["state"]
@@ -50,7 +54,7 @@ def test_each_iteration_takes_more_divergence_out():
     and the half-central divergence never vanishes entirely against the 5-point Laplacian,
     GPU Gems 1 ch. 38's known mismatch), and every iteration lowers the Poisson residual."""
     from shadergen.reference.water_ns import project
-    states, vel = _chain(_ref, (64, 64))
+    states, vel = _chain(_ref, (64, 64), cold=True)
     div0 = np.abs(divergence(states[0])).sum()
     assert div0 > 1.0
     left = [np.abs(divergence(project(s, s[..., 2]))).sum() / div0 for s in states]
@@ -65,6 +69,31 @@ def test_each_iteration_takes_more_divergence_out():
         res.append(np.abs(lap - divergence(s)).sum())
     assert all(b < a for a, b in zip(res, res[1:]))
     assert vel[..., 3].max() == N
+
+
+def test_the_warm_start_adds_the_iterations_of_successive_steps_up():
+    """Frames of the reference chain from still water on a 128x128 grid, each starting its
+    Jacobi iterations from the last frame's pressure (water_ns_advect): the divergence the
+    projection leaves shrinks frame after frame, well under a cold start's (measured after
+    10 frames: 0.27 of the advected field's against 0.51 cold; converged, 0.10)."""
+    n = 128
+    from shadergen.reference.water_ns import jacobi, project
+    splats = api.default_inputs("water_ns_advect", (n, n))["splats"]
+    field, left, cold = np.zeros((n, n, 4)), [], []
+    for _ in range(10):
+        adv = _ref("water_ns_advect", {"prev": field, "splats": splats})["state"]
+        s = adv
+        for _ in range(N):
+            s = _ref("water_ns_jacobi", {"state": s})["state"]
+        field = _ref("water_ns_project", {"state": s})["velocity"]
+        div0 = np.abs(divergence(adv)).sum()
+        left.append(np.abs(divergence(field)).sum() / div0)
+        p = np.zeros((n, n))
+        for _ in range(N):
+            p = jacobi(adv, p)
+        cold.append(np.abs(divergence(project(adv, p))).sum() / div0)
+    assert left[-1] < 0.6 * left[0], left
+    assert left[-1] < 0.6 * cold[-1], (left[-1], cold[-1])
 
 
 @pytest.mark.parametrize("backend", sorted(targets()))

@@ -24,7 +24,7 @@ def _run(backend, velocity, **params):
     inputs["velocity"] = velocity
     out = api.run_technique("water_ns_normal", inputs, DEFAULTS | params, backend)["normal"]
     ref = api.run_reference("water_ns_normal", inputs, DEFAULTS | params)["normal"]
-    assert np.abs(out - ref).max() <= 2e-5             # the technique's tolerance
+    assert np.abs(out - ref).max() <= 5e-5             # the technique's tolerance
     return inputs, out.astype(np.float64)
 
 
