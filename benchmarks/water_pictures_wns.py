@@ -1,10 +1,12 @@
-"""The pictures of docs/techniques.md for the Navier-Stokes splash grid and muddy water
-(issue #17, seed slides 84 and 105): the float64 reference chain on a 256x256 grid (the
-talk's size) over the water scene, from still water, `--steps` frames of the objects'
-splashes (shadergen/tables/water_ns.py), each frame advect -> 20 Jacobi iterations ->
-project, then the splash normals and the muddy surface pass at 256x256.
+"""The pictures of docs/techniques.md for the Navier-Stokes splash grid, muddy water and the
+reflection blur (issue #17, seed slides 84, 105, 86): the float64 reference chain on a
+256x256 grid (the talk's size) over the water scene, from still water, `--steps` frames of
+the objects' splashes (shadergen/tables/water_ns.py), each frame advect -> 20 Jacobi
+iterations -> project, then the splash normals and the muddy surface pass at 256x256; the
+planar reflection blurred and stored as RGBM8 at 512x512 (the talk's size).
 
-    python benchmarks/water_ns_pictures.py [--steps 30] -> docs/img/water_ns_*.png, water_muddy.png
+    python benchmarks/water_pictures_wns.py [--steps 30]
+        -> docs/img/water_ns_*.png, water_muddy.png, water_reflection_blur.png
 """
 from __future__ import annotations
 
@@ -79,6 +81,13 @@ def main(argv=None) -> int:
     gpu = api.run_technique("water_muddy", dict(mud, velocity=field), backend="opencl")["color"]
     _save("water_muddy", [_panel(calm), _panel(stirred, calm),
                           np.asarray(heatmap(gpu, stirred, 1e-3, 3))])
+    hdr = api.default_inputs("water_reflection_blur", (512, 512))["hdr"]
+    blurred = api.run_reference("water_reflection_blur", {"hdr": hdr})["hdr"]
+    rgbm = api.run_reference("water_rgbm_encode", {"hdr": blurred.astype(np.float16)})["rgbm"]
+    stored = api.run_reference("water_rgbm_decode", {"rgbm": np.round(rgbm * 255) / 255})["hdr"]
+    crop = lambda a: a[64:224, 256:416]           # noqa: E731  (the shore silhouettes)
+    _save("water_reflection_blur", [_panel(crop(hdr)), _panel(crop(blurred), crop(hdr)),
+                                    _panel(crop(stored), crop(hdr))])
     print("max speed", float(speed(field).max()), "m/s; max |p|", float(np.abs(field[..., 2]).max()),
           "; divergence left", float(np.abs(d1).sum() / np.abs(d0).sum()))
     return 0
