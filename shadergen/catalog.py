@@ -149,7 +149,12 @@ class Technique:
     outputs: dict[str, Output]
     tolerance: Tolerance
     summary: str = ""
-    stage: str = ""              # "comp": a compute pass where the target has one ([entries])
+    stage: str = ""              # "comp": a compute pass where the target has one ([entries]);
+                                 # "vert": a vertex program over a mesh (docs/geometry.md)
+    # [geometry] of a vertex technique: which input is the mesh (its vertex buffer), which
+    # output is the world position gl_Position is projected from, the mesh generator and the
+    # pipeline state of the pass drawing it (shadergen/geometry.py reads it)
+    geometry: dict = field(default_factory=dict)
     requires: tuple[str, ...] = ()   # scene passes it reads the output of (built once a scene)
     quality: dict = field(default_factory=dict)   # param -> Quality (its cost/accuracy knobs)
     min_size: tuple[int, int] = (1, 1)   # smallest output (w, h) its neighbourhoods make sense at
@@ -199,6 +204,12 @@ def _load_user(folder: Path) -> Technique:
 
 def _load(folder: Path) -> Technique:
     data = tomllib.loads((folder / "technique.toml").read_text(encoding="utf-8"))
+    if "params_from" in data:
+        # the parameters of a sibling technique whose body this one includes (a vertex form
+        # of a full-screen pass): declared once, so a change there flows through
+        other = folder.parent / data["params_from"] / "technique.toml"
+        shared = tomllib.loads(other.read_text(encoding="utf-8")).get("params", {})
+        data["params"] = {**shared, **data.get("params", {})}
     # a parameter without a default is required: the DSL reports E-missing-arg
     params = {n: Param(name=n, type=p["type"], default=p.get("default"),
                        range=tuple(p["range"]) if "range" in p else None,
@@ -212,7 +223,8 @@ def _load(folder: Path) -> Technique:
         models=tuple(data["models"]), seed_slides=tuple(data["seed_slides"]),
         params=params, inputs=inputs, outputs=outputs,
         tolerance=Tolerance(**data["tolerance"]), summary=data.get("summary", ""),
-        stage=data.get("stage", ""), requires=tuple(data.get("requires", ())),
+        stage=data.get("stage", ""), geometry=dict(data.get("geometry", {})),
+        requires=tuple(data.get("requires", ())),
         quality={n: Quality(tuple(q["values"]), q["truth"], q.get("doc", ""),
                          q.get("default_off_front", ""))
                  for n, q in data.get("quality", {}).items()},

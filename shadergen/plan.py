@@ -30,7 +30,7 @@ class Variant:
 
     @property
     def file(self) -> str:
-        return f"{self.material}/{self.slot}.{self.target.file_ext}"
+        return f"{self.material}/{self.slot}.{self.target.file_ext_for(self.stage)}"
 
     @property
     def stage(self) -> str:

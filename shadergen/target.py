@@ -125,8 +125,11 @@ class Target:
     @property
     def stages(self) -> list[str]:
         """Entry-point stages this target can wrap a body in (its default stage first)."""
+        # no_stages: entries inherited from a parent that this target cannot run (Vulkan's
+        # vertex programs: docs/geometry.md)
+        skip = set(self.options.get("no_stages", ()))
         return [self.stage] + sorted(s for s in self.options.get("entries", {})
-                                     if s != self.stage)
+                                     if s != self.stage and s not in skip)
 
     def stage_for(self, wanted: str | None) -> str:
         """The stage a technique declared as `wanted` ("comp", or "" for none) runs as here:
@@ -148,7 +151,17 @@ class Target:
         those it has a form of; absent: every technique). A scene asking for a technique the
         target lacks gets no variant of it there (plan.make_plan notes it)."""
         only = self.options.get("techniques")
-        return only is None or technique in only
+        if only is not None and technique not in only:
+            return False
+        # a vertex program needs a vertex entry point: a target without one has no form of it
+        from .catalog import techniques
+        t = techniques().get(technique)
+        return t is None or t.stage != "vert" or "vert" in self.stages
+
+    def file_ext_for(self, stage: str) -> str:
+        """The pack file extension of a program of `stage` (target.toml [file_exts]; default
+        file_ext): a vertex program is a .vert where GL tells stages by extension."""
+        return self.options.get("file_exts", {}).get(stage, self.file_ext)
 
     def literal(self, value, type_: str) -> str:
         """A constant folded into source, spelled in the technique dialect (pre-suffixing).

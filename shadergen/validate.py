@@ -189,7 +189,7 @@ def request_for(v: Variant, source: str, inputs: dict, size: tuple[int, int],
         options=list(v.target.options.get("build_options", [])),
         # a compute pass is asked for as one; otherwise the runner tells from the source, so
         # a pack file is run as what it is
-        stage="comp" if v.stage == "comp" else "")
+        stage=v.stage if v.stage in ("comp", "vert") else "")
 
 
 def run_entry(e: PackEntry, inputs: dict, size: tuple[int, int],

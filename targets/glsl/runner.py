@@ -14,6 +14,8 @@ row), uploaded and read back unflipped.
 
 - Fragment pass (``stage = "frag"``): a full-screen triangle; output i is colour attachment
   ``layout(location = i)``, cleared to 0 (so a discarded pixel reads 0).
+- Vertex program (``stage = "vert"``, a geometry pass's): run once per vertex over the
+  input arrays as vertex buffers, outputs captured by transform feedback (``_vertex``).
 - Compute pass (``stage = "comp"``, or a source declaring ``layout(local_size_x = ...) in;``):
   output ``<o>`` is the image uniform ``sg_img_<o>`` (``layout(rgba32f) writeonly image2D``),
   cleared to 0; the runner dispatches ceil(size / local_size) groups, the shader guards
@@ -258,6 +260,8 @@ class GLSLRunner(Runner):
             return self._run(req)
 
     def _run(self, req: RunRequest) -> dict[str, np.ndarray]:
+        if req.stage == "vert":
+            return self._vertex(req)
         local = compute_local_size(req.source)
         if req.stage in ("comp", "compute") and local is None:
             raise CompileError("compute stage requested but the source declares no "
@@ -271,6 +275,63 @@ class GLSLRunner(Runner):
         finally:
             for t in textures:
                 t.release()
+
+    def _vertex_program(self, source: str, varyings: tuple[str, ...]):
+        """A vertex program whose varyings transform feedback captures (no fragment
+        stage: desktop GL links a program without one; the rasterizer is discarded)."""
+        key = (source, varyings)
+        prog = self._programs.get(key)
+        if prog is None:
+            try:
+                prog = self.ctx.program(vertex_shader=source, varyings=list(varyings))
+            except Exception as e:
+                raise CompileError(str(e))
+            self._programs[key] = prog
+        return prog
+
+    def _vertex(self, req: RunRequest) -> dict[str, np.ndarray]:
+        """A geometry pass's vertex program per vertex (docs/geometry.md): input i of
+        `textures` is vertex attribute i (vec4), one vertex per element of its (H, W, 4)
+        array in row order; every output is captured by transform feedback (interleaved,
+        declared order) and returned in the same (H, W, 4) shape. sg_view_proj is identity
+        unless given as a uniform: only the captured varyings are compared here."""
+        import moderngl
+        ctx, (w, h) = self.ctx, req.size
+        prog = self._vertex_program(with_defines(req.source, req.defines),
+                                    tuple(f"sg_v_{o}" for o in req.outputs))
+        n = w * h
+        buffers, layout = [], []
+        try:
+            for name, arr in req.textures.items():
+                if arr.shape[:2] != (h, w):
+                    raise CompileError(f"vertex buffer {name!r} holds {arr.shape[1]}x"
+                                       f"{arr.shape[0]} vertices, expected {w}x{h}")
+                if name in prog:                  # an attribute the compiler kept
+                    buf = ctx.buffer(np.ascontiguousarray(arr, np.float32).tobytes())
+                    buffers.append(buf)
+                    layout.append((buf, "4f", name))
+            for name, (typ, value) in req.uniforms.items():
+                if name in prog:
+                    prog[name].value = tuple(value) if isinstance(value, (list, tuple)) else value
+            if "sg_view_proj" in prog and "sg_view_proj" not in req.uniforms:
+                prog["sg_view_proj"].value = tuple(np.eye(4, dtype=np.float32).ravel())
+            out = ctx.buffer(reserve=n * 16 * len(req.outputs))
+            buffers.append(out)
+            # a draw needs a complete framebuffer even with the rasterizer discarded (a
+            # headless context has none: GL_INVALID_FRAMEBUFFER_OPERATION, nothing captured)
+            fbo = ctx.simple_framebuffer((1, 1))
+            buffers.append(fbo)
+            fbo.use()
+            vao = ctx.vertex_array(prog, layout)
+            try:
+                vao.transform(out, mode=moderngl.POINTS, vertices=n)
+            finally:
+                vao.release()
+            data = np.frombuffer(out.read(), np.float32).reshape(h, w, len(req.outputs), 4)
+            return {o: data[:, :, i].copy() for i, o in enumerate(req.outputs)}
+        finally:
+            for b in buffers:
+                b.release()
 
     def _fragment(self, prog, req: RunRequest) -> dict[str, np.ndarray]:
         import moderngl

@@ -20,6 +20,8 @@ layout(location = 0) out vec4 o;
 void main() { o = texelFetch(t, ivec2(gl_FragCoord.xy), 0); }
 """
 
+# the fragment stage an ES vertex program links with when only its varyings are captured
+_EMPTY_FRAG = "#version 310 es\nvoid main() {}\n"
 
 
 class GLSLESRunner(GLSLRunner):
@@ -38,6 +40,20 @@ class GLSLESRunner(GLSLRunner):
 
     def describe(self) -> str:
         return super().describe() + " (GLSL ES 3.10 via ARB_ES3_1_compatibility)"
+
+    def _vertex_program(self, source: str, varyings: tuple[str, ...]):
+        """ES programs link only with both stages (GLSL ES 3.10 s4.3.4: in and out
+        interfaces match at link): an empty ES fragment stage beside the vertex program."""
+        key = (source, varyings)
+        prog = self._programs.get(key)
+        if prog is None:
+            try:
+                prog = self.ctx.program(vertex_shader=source, fragment_shader=_EMPTY_FRAG,
+                                        varyings=list(varyings))
+            except Exception as e:
+                raise CompileError(str(e))
+            self._programs[key] = prog
+        return prog
 
     def _program(self, source: str, compute: bool):
         if compute:

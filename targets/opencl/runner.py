@@ -185,10 +185,33 @@ class OpenCLRunner(Runner):
     def run(self, req: RunRequest) -> dict[str, np.ndarray]:
         cl, (w, h) = self.cl, req.size
         prog = self.build(req.source, req.options + [f"-D {d}" for d in req.defines])
+        if req.stage == "vert":
+            return self._vertex(prog, req)
         args, bufs = self._args(req)
         args += bufs + [np.array([w, h], np.int32)]
         kernel = cl.Kernel(prog, req.entry)
         kernel(self.queue, (w, h), None, *args)
+        out = {}
+        for name, buf in zip(req.outputs, bufs):
+            host = np.empty((h, w, 4), np.float32)
+            cl.enqueue_copy(self.queue, host, buf)
+            out[name] = host
+        self.queue.finish()
+        return out
+
+    def _vertex(self, prog, req: RunRequest) -> dict[str, np.ndarray]:
+        """A geometry pass's vertex kernel (entry_vert.j2): every input a buffer of float4,
+        one per vertex of the (H, W) grid in row order; one work item per vertex."""
+        cl, (w, h) = self.cl, req.size
+        flags = cl.mem_flags
+        args = [cl.Buffer(self.ctx, flags.READ_ONLY | flags.COPY_HOST_PTR,
+                          hostbuf=np.ascontiguousarray(a, np.float32))
+                for a in req.textures.values()]
+        args += [self._arg(t, v) for t, v in req.uniforms.values()]
+        bufs = [cl.Buffer(self.ctx, flags.READ_WRITE | flags.COPY_HOST_PTR,
+                          hostbuf=np.zeros((h, w, 4), np.float32)) for _ in req.outputs]
+        cl.Kernel(prog, req.entry)(self.queue, (w * h,), None, *args, *bufs,
+                                   np.array([w, h], np.int32))
         out = {}
         for name, buf in zip(req.outputs, bufs):
             host = np.empty((h, w, 4), np.float32)
