@@ -333,6 +333,85 @@ class GLSLRunner(Runner):
             for b in buffers:
                 b.release()
 
+    def subpixel_bits(self) -> int:
+        """GL_SUBPIXEL_BITS: the window-coordinate precision vertices are snapped to."""
+        with self.ctx:
+            return int(self.ctx.info["GL_SUBPIXEL_BITS"])
+
+    def draw_mesh(self, vertex_source: str, fragment_source: str,
+                  attributes: dict[str, np.ndarray], indices: np.ndarray,
+                  uniforms: dict[str, tuple[str, object]], view_proj: np.ndarray,
+                  outputs: list[str], size: tuple[int, int],
+                  pipeline: dict) -> dict[str, np.ndarray]:
+        """A geometry pass as a host draws it (docs/geometry.md): the mesh's vertex buffers
+        (attribute i = input i, vec4) and triangle indices through the vertex and fragment
+        programs, GL rasterizing, into RGBA32F colour targets cleared to 0 and a 32-bit
+        float depth buffer cleared to 1, with the pass's pipeline state (depth test "less"
+        or none, depth write, cull none/back/front with counter-clockwise front faces).
+        sg_view_proj is `view_proj` (row-major numpy, clip = M @ p)."""
+        with self.ctx:
+            return self._draw_mesh(vertex_source, fragment_source, attributes, indices,
+                                   uniforms, view_proj, outputs, size, pipeline)
+
+    def _draw_mesh(self, vertex_source, fragment_source, attributes, indices, uniforms,
+                   view_proj, outputs, size, pipeline):
+        import moderngl
+        ctx, (w, h) = self.ctx, size
+        key = (vertex_source, fragment_source)
+        prog = self._programs.get(key)
+        if prog is None:
+            try:
+                prog = ctx.program(vertex_shader=vertex_source, fragment_shader=fragment_source)
+            except Exception as e:
+                raise CompileError(str(e))
+            self._programs[key] = prog
+        made = []
+        try:
+            layout = []
+            for name, arr in attributes.items():
+                if name in prog:
+                    buf = ctx.buffer(np.ascontiguousarray(arr, np.float32).tobytes())
+                    made.append(buf)
+                    layout.append((buf, "4f", name))
+            ibo = ctx.buffer(np.ascontiguousarray(indices, np.uint32).tobytes())
+            made.append(ibo)
+            for name, (typ, value) in uniforms.items():
+                if name in prog:
+                    prog[name].value = tuple(value) if isinstance(value, (list, tuple)) else value
+            if "sg_size" in prog:
+                prog["sg_size"].value = (w, h)
+            prog["sg_view_proj"].value = tuple(np.asarray(view_proj, np.float32).T.ravel())
+            colors = [ctx.texture((w, h), 4, dtype="f4") for _ in outputs]
+            depth = ctx.depth_texture((w, h))
+            made += colors + [depth]
+            fbo = ctx.framebuffer(color_attachments=colors, depth_attachment=depth)
+            made.append(fbo)
+            fbo.use()
+            ctx.viewport = (0, 0, w, h)
+            fbo.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
+            flags = 0
+            if pipeline.get("depth_test", "none") != "none":
+                flags |= moderngl.DEPTH_TEST
+                ctx.depth_func = {"less": "<", "less_equal": "<="}[pipeline["depth_test"]]
+            cull = pipeline.get("cull", "none")
+            if cull != "none":
+                flags |= moderngl.CULL_FACE
+                ctx.front_face = "ccw"
+                ctx.cull_face = cull
+            ctx.enable_only(flags)
+            fbo.depth_mask = bool(pipeline.get("depth_write", True))
+            vao = ctx.vertex_array(prog, layout, index_buffer=ibo, index_element_size=4)
+            made.append(vao)
+            vao.render(moderngl.TRIANGLES, vertices=int(np.size(indices)))
+            out = {name: np.frombuffer(fbo.read(components=4, dtype="f4", attachment=i),
+                                       np.float32).reshape(h, w, 4).copy()
+                   for i, name in enumerate(outputs)}
+            ctx.enable_only(0)
+            return out
+        finally:
+            for x in made:
+                x.release()
+
     def _fragment(self, prog, req: RunRequest) -> dict[str, np.ndarray]:
         import moderngl
         ctx, (w, h) = self.ctx, req.size

@@ -28,3 +28,13 @@ def water_gerstner_mesh(inputs: dict, params: dict) -> dict:
     n = normalize(nrm)
     return {"position": np.concatenate([p, f[..., None]], -1), "normal": rgba(n),
             "tangent": rgba(tangent(n))}
+
+
+def shade(varyings: dict, params: dict) -> dict:
+    """The geometry pass's fragment program on interpolated vertex outputs (H, W, 4):
+    the G-buffer targets, written from the definitions (fragment.j2's doc)."""
+    n = normalize(varyings["normal"][..., :3])
+    t = varyings["tangent"][..., :3]
+    t = normalize(t - np.sum(t * n, -1, keepdims=True) * n)
+    return {"position": varyings["position"], "normal": rgba(n),
+            "tangent": np.concatenate([t, varyings["tangent"][..., 3:]], -1)}
