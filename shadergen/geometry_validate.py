@@ -114,7 +114,7 @@ def validate_geometry(technique: str, params: dict | None = None, *,
         raise fail(f"{technique} is not a geometry technique (stage = \"vert\" with a "
                    f"[geometry] fragment program)")
     params = {n: p.default for n, p in t.params.items()} | dict(params or {})
-    names = sorted(backends or targets())
+    names = sorted(targets() if backends is None else backends)
     rep = GeometryReport(technique, tuple(grid), tuple(size))
     inputs = {n: quantize(a.astype(np.float64), t.inputs[n].format)
               for n, a in make_inputs(t.inputs, tuple(grid), seed).items()}
