@@ -15,6 +15,7 @@ from pathlib import Path
 from . import __version__, binaries, ir, jsonfmt
 from .atomic import Reuse, Written, write_folder, write_if_changed
 from .bindings import interface
+from .geometry_pack import fragment_file, geometry_json
 from .catalog import techniques
 from .errors import fail
 from .pack_checks import (MAX_MANIFEST_BYTES, MAX_PACK_SOURCE_BYTES, include_line,
@@ -49,10 +50,22 @@ class PackEntry:
     source: str
     shipped_binary: bytes | None = None   # as read from a pack on disk (load_pack)
     _compiled: bytes | None = field(default=None, repr=False, compare=False)
+    _fragment: str | None = field(default=None, repr=False, compare=False)
+    _fragment_checked: bool = field(default=False, repr=False, compare=False)
 
     @property
     def sha256(self) -> str:
         return hashlib.sha256(self.source.encode()).hexdigest()
+
+    @property
+    def fragment_source(self) -> str | None:
+        """A geometry pass's fragment program (GL targets: the raster form a host draws
+        after this vertex program; docs/geometry.md), None for every other program."""
+        if not self._fragment_checked:
+            from .geometry_pack import fragment_source
+            self._fragment = fragment_source(self.variant)
+            self._fragment_checked = True
+        return self._fragment
 
     def file_spec(self) -> bytes | Reuse:
         """What write_pack writes for it (atomic.write_folder's spelling)."""
@@ -142,6 +155,7 @@ def _variant_json(e: PackEntry) -> dict:
             e.binary).hexdigest()}} if binaries.declared(v.target) else {}),
         "interface": interface(v),
         "pipeline": SCREEN_PIPELINE if v.stage == "frag" else None,
+        **({"geometry": geometry_json(v, e.fragment_source)} if v.stage == "vert" else {}),
     }
 
 
@@ -232,6 +246,8 @@ def write_pack_files(pack: Pack, dest: Path, depfile: Path | None = None) -> Wri
     dest = Path(dest)
     check_replaceable(dest, inside(depfile, dest))
     files = {e.variant.file: e.file_spec() for e in pack.entries}
+    files.update((fragment_file(e.variant), e.fragment_source.encode())
+                 for e in pack.entries if e.fragment_source is not None)
     for e in pack.entries:              # compiled forms (target.toml [binary]: SPIR-V)
         if binaries.declared(e.variant.target):
             files[binaries.file_for(e.variant)] = e.binary_spec()
@@ -345,6 +361,11 @@ def _unhashed(vj: dict) -> dict:
     out = {k: x for k, x in vj.items() if k != "sha256"}
     if isinstance(out.get("binary"), dict):
         out["binary"] = {k: x for k, x in out["binary"].items() if k != "sha256"}
+    if isinstance(out.get("geometry"), dict) and isinstance(out["geometry"].get("fragment"),
+                                                            dict):
+        g = dict(out["geometry"])
+        g["fragment"] = {k: x for k, x in g["fragment"].items() if k != "sha256"}
+        out["geometry"] = g
     return out
 
 

@@ -5,7 +5,9 @@ Every sampler carries `layout(binding = N)` (GLSL 4.50 s4.4.6, GLSL ES 3.10 s4.4
 input's index, so a host binds input N to texture unit N and sets no sampler uniform. The
 technique's uniforms and `sg_size` are loose uniforms of the default block, set by name.
 A fragment pass writes output N to colour attachment N; a compute pass stores output N to
-image unit N (rgba32f) and runs in 8x8 work groups.
+image unit N (rgba32f) and runs in 8x8 work groups. A geometry pass's vertex program
+(entry_vert.j2) takes input N as vertex attribute location N (vec4) and writes output <o> to
+the varying sg_v_<o>; gl_Position comes from the mat4 uniform sg_view_proj (docs/geometry.md).
 """
 from __future__ import annotations
 
@@ -17,6 +19,14 @@ def complete(v, common: dict) -> dict:
     out = dict(common)
     out["textures"] = [{**t, "unit": t["index"]} for t in common["textures"]]
     out["uniforms"] = [{**u, "block": "default"} for u in common["uniforms"]]
+    if v.stage == "vert":
+        out["attributes"] = [{"name": t["name"], "location": t["index"], "type": "vec4",
+                              "format": "float32x4"} for t in common["textures"]]
+        out["textures"] = []                 # a vertex program samples nothing
+        out["uniforms"].append({"name": "sg_view_proj", "type": "mat4", "block": "default"})
+        out["outputs"] = [{**o, "varying": f"sg_v_{o['name']}", "type": "vec4",
+                           "transform_feedback": o["index"]} for o in common["outputs"]]
+        return out
     if v.stage == "comp":
         out["outputs"] = [{**o, "image_unit": o["index"], "format": "rgba32f"}
                           for o in common["outputs"]]

@@ -12,6 +12,8 @@ from __future__ import annotations
 from shadergen.plan import uniform_name
 
 def complete(v, common: dict) -> dict:
+    if v.stage == "vert":
+        return _vertex(v, common)
     args = [{"name": t["name"], "kind": "image2d_t", "access": "read_only", "texture": t["index"]}
             for t in common["textures"]]
     args += [{"name": uniform_name(p.name), "kind": "value", "type": v.target.types[p.type]}
@@ -24,3 +26,23 @@ def complete(v, common: dict) -> dict:
     # the options validation builds it with (target.toml build_options): OpenCL C 1.2
     return {**common, "kernel_args": args, "global_size": "sg_size", "local_size": None,
             "build_options": list(v.target.options.get("build_options", []))}
+
+
+def _vertex(v, common: dict) -> dict:
+    """entry_vert.j2's kernel: each input a __global const float4 * vertex buffer (vertex i
+    at i), then the uniforms, the output buffers, sg_size = the mesh's vertex grid; the global
+    size is sg_size.x * sg_size.y, one work item per vertex."""
+    args = [{"name": t["name"], "kind": "buffer", "type": "float4", "access": "read_only",
+             "attribute": t["index"]} for t in common["textures"]]
+    args += [{"name": uniform_name(p.name), "kind": "value", "type": v.target.types[p.type]}
+             for p in v.uniforms]
+    args += [{"name": f"sg_buf_{o['name']}", "kind": "buffer", "type": "float4",
+              "output": o["index"]} for o in common["outputs"]]
+    args.append({"name": "sg_size", "kind": "value", "type": "int2"})
+    for i, a in enumerate(args):
+        a["index"] = i
+    out = {**common, "textures": []}       # a vertex kernel reads buffers, no image
+    out["attributes"] = [{"name": t["name"], "location": t["index"], "type": "float4",
+                          "format": "float32x4"} for t in common["textures"]]
+    return {**out, "kernel_args": args, "global_size": "sg_size.x * sg_size.y",
+            "local_size": None, "build_options": list(v.target.options.get("build_options", []))}
