@@ -519,6 +519,8 @@ def validate(source, scene, backends, materials, techniques_, size, defines, see
                                keep_images=report_dir is not None, isolate=run_timeout)
     finally:
         bar.close()
+    from .geometry_validate import validate_pack_geometry
+    geometry = validate_pack_geometry(pack, only, seed)     # docs/geometry.md
     if changed_only:              # every passing case, even in a run that fails elsewhere
         from .validcache import record_passed
         record_passed(report, keys)
@@ -527,11 +529,22 @@ def validate(source, scene, backends, materials, techniques_, size, defines, see
         page = write_report(report, report_dir, bench_plots)
         click.echo(f"report: {page}", err=True)
     if as_json:
-        click.echo(json.dumps(report.to_json(), indent=2))
+        click.echo(json.dumps({**report.to_json(), "geometry": [g.to_json() for g in geometry]},
+                              indent=2))
     elif markdown:
         click.echo(_markdown_summary(report))
     else:
         click.echo(_summary(report))
+    if not as_json:
+        for g in geometry:
+            click.echo(f"\ngeometry pass {g.technique}: {g.grid[0]}x{g.grid[1]} vertices, drawn "
+                       f"at {g.size[0]}x{g.size[1]}\n{g.table()}")
+    if not all(g.ok for g in geometry):
+        for g in geometry:
+            if not g.ok:
+                click.echo(f"FAILED: geometry pass {g.technique}", err=True)
+        click.echo(f"validation FAILED for scene {report.scene}", err=True)
+        sys.exit(ExitCode.CHECK_FAILED)
     for t, why in sorted(report.skipped.items()):
         click.echo(f"skipped: {t}: {why}", err=True)
     if report.skipped and require_backends:

@@ -80,6 +80,15 @@ class GeometryReport:
         return (all(r.ok for r in self.rows) and bool(self.rows) and
                 self.silhouette_share <= MAX_SILHOUETTE_SHARE)
 
+    def to_json(self) -> dict:
+        return {"pass": self.technique, "grid": list(self.grid), "size": list(self.size),
+                "ok": self.ok, "covered": self.covered, "left_out": self.left_out,
+                "silhouette_share": self.silhouette_share, "skipped": dict(self.skipped),
+                "rows": [{"stage": r.stage, "backend": r.backend, "output": r.output,
+                          "max_abs": r.max_abs if np.isfinite(r.max_abs) else None,
+                          "tolerance": r.tolerance, "samples": r.samples, "ok": r.ok,
+                          "note": r.note} for r in self.rows]}
+
     def table(self) -> str:
         head = f"{'stage':7} {'backend':8} {'output':9} {'max_abs':>9} {'tol':>9} {'n':>6}  ok"
         lines = [head] + [f"{r.stage:7} {r.backend:8} {r.output:9} {r.max_abs:9.3g} "
@@ -106,9 +115,12 @@ def shade_reference(technique: str, varyings: dict, params: dict) -> dict:
 def validate_geometry(technique: str, params: dict | None = None, *,
                       grid: tuple[int, int] = (48, 32), size: tuple[int, int] = (512, 384),
                       camera: geometry.Camera = geometry.Camera(), backends=None,
-                      seed: int = 0, sources: dict | None = None) -> GeometryReport:
+                      seed: int = 0, sources: dict | None = None,
+                      variants: dict | None = None) -> GeometryReport:
     """Every check of the geometry pass of `technique` (stage "vert"). `sources` replaces
-    a target's generated vertex program ({target: source}: a planted error)."""
+    a target's generated vertex program ({target: source}: a planted error, or a pack's
+    file); `variants` ({target: Variant}) gives the programs' entry points and parameters
+    (a pack's; default: the API's, from `params`)."""
     t = techniques()[technique]
     if t.stage != "vert" or "fragment" not in t.geometry:
         raise fail(f"{technique} is not a geometry technique (stage = \"vert\" with a "
@@ -137,20 +149,24 @@ def validate_geometry(technique: str, params: dict | None = None, *,
             continue
         try:
             _one_backend(rep, t, name, params, inputs, ref, ref32, vis, pixels, tris,
-                         view_proj, sil, tol, (sources or {}).get(name))
+                         view_proj, sil, tol, (sources or {}).get(name), variants or {})
         except BackendUnavailable as e:
             rep.skipped[name] = str(e)
     return rep
 
 
 def _one_backend(rep, t, name, params, inputs, ref, ref32, vis, pixels, tris, view_proj,
-                 sil, tol, planted):
+                 sil, tol, planted, variants):
     tg = targets()[name]
     runner = get_runner(tg.runner)
     has_vertex = tg.emits(t.name)
-    v = _variant(t.name, name if has_vertex else "glsl", params)
-    if not has_vertex:          # the visibility form only (Vulkan): the glsl variant's
-        v = dataclasses.replace(v, target=tg)   # parameters, this target's spelling
+    v = variants.get(name)
+    if v is None:
+        some = next(iter(variants.values()), None) or _variant(t.name, "glsl", params)
+        # a target without the vertex form (Vulkan) runs the visibility form alone: the
+        # same parameters, this target's spelling
+        v = (_variant(t.name, name, params) if has_vertex and not variants else
+             dataclasses.replace(some, target=tg))
     uniforms = {uniform_name(p.name): (p.type, p.value) for p in v.uniforms}
     if has_vertex:
         src = planted or render_variant(v)
@@ -215,3 +231,31 @@ def _change_per_pixel(img: np.ndarray, vis: geometry.Visibility, tris) -> np.nda
         d = np.abs(img[ys, xs] - img[yd, xd]).max(-1)
         out[yd, xd] = np.maximum(out[yd, xd], np.where(same, d, 0.0))
     return out
+
+
+def validate_pack_geometry(pack, only=None, seed: int = 0) -> list[GeometryReport]:
+    """validate_geometry for every geometry pass of a pack (its vertex programs as the pack
+    holds them; the other targets' visibility forms generated), one report per pass."""
+    passes: dict[tuple[str, str], list] = {}
+    for e in pack.entries:
+        if e.variant.stage == "vert":
+            passes.setdefault((e.variant.material, e.variant.slot), []).append(e)
+    out = []
+    for (material, slot), entries in sorted(passes.items()):
+        v = entries[0].variant
+        names = sorted({e.variant.target.name for e in entries} |
+                       {t for t in (pack_targets(pack)) if not targets()[t].emits(v.technique.name)
+                        and targets()[t].stage in ("frag", "kernel")})
+        if only:
+            names = [n for n in names if n in only]
+        rep = validate_geometry(v.technique.name, {k: p.value for k, p in v.params.items()},
+                                backends=names, seed=seed,
+                                sources={e.variant.target.name: e.source for e in entries},
+                                variants={e.variant.target.name: e.variant for e in entries})
+        rep.technique = f"{material}.{slot} ({v.technique.name})"
+        out.append(rep)
+    return out
+
+
+def pack_targets(pack) -> list[str]:
+    return sorted({e.variant.target.name for e in pack.entries})

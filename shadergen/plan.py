@@ -167,9 +167,16 @@ def make_plan(scene: ir.Scene, only_targets: list[str] | None = None) -> Plan:
     for tn in names:
         lacking = sorted({v.technique.name for v in variants
                           if v.target.name == tn and not v.target.emits(v.technique.name)})
-        if lacking:
-            notes.append(f"target {tn} has no form of {', '.join(lacking)}: not emitted for "
+        # a vertex program where the target has no vertex entry point: said as such
+        staged = [n for n in lacking if cat[n].stage == "vert" and
+                  "vert" not in tgt[tn].stages]
+        listed = [n for n in lacking if n not in staged]
+        if listed:
+            notes.append(f"target {tn} has no form of {', '.join(listed)}: not emitted for "
                          f"{tn} (targets/{tgt[tn].folder.name}/target.toml `techniques`)")
+        if staged:
+            notes.append(f"target {tn} has no vertex stage for {', '.join(staged)}: not "
+                         f"emitted for {tn} (docs/geometry.md)")
     if frame is not None:
         live = {(p.material, p.slot) for p in frame.passes}
         variants = [v for v in variants if (v.material, v.slot) in live]
