@@ -12,15 +12,18 @@ Validation never copies a rasterizer's rules into a backend:
 - GL's own rasterized draw is compared too, leaving out pixels within 1 px of a silhouette.
 
 Conventions (also in the manifest, docs/pack.md): a vertex buffer is an (H, W, 4) float32
-array, vertex i = row i // W, column i % W; clip = view_proj @ (position, 1) with column
-vectors (GL clip space, z in [-w, w]); window x = (ndc.x + 1) / 2 * width, row 0 = window
-y 0 (GL's bottom row), depth = (ndc.z + 1) / 2.
+array, vertex i = row i // W, column i % W; clip = model_view_proj @ (position, 1) with
+column vectors, GL clip space (z in [-w, w]; shadergen/camera.py, docs/camera.md); window
+x = (ndc.x + 1) / 2 * width, row 0 = window y 0 (GL's bottom row), depth = (ndc.z + 1) / 2.
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
+
+from . import camera
 
 # -- meshes ---------------------------------------------------------------------------------
 
@@ -41,57 +44,25 @@ def grid_mesh(w: int, h: int) -> np.ndarray:
 MESHES = {"grid": grid_mesh}    # technique.toml [geometry] mesh -> generator of (w, h)
 
 
-# -- camera (a private helper until the camera module of #11 lands in main) ----------------
+# -- the camera the validation draws with (shadergen/camera.py's convention) ---------------
 
-
-def look_at(eye, target, up) -> np.ndarray:
-    """The 4x4 view matrix (right-handed, camera looking down -z, column vectors)."""
-    eye, target, up = (np.asarray(v, np.float64) for v in (eye, target, up))
-    f = target - eye
-    f = f / np.linalg.norm(f)
-    s = np.cross(f, up)
-    s = s / np.linalg.norm(s)
-    u = np.cross(s, f)
-    m = np.eye(4)
-    m[0, :3], m[1, :3], m[2, :3] = s, u, -f
-    m[:3, 3] = -m[:3, :3] @ eye
-    return m
-
-
-def perspective(fovy: float, aspect: float, near: float, far: float) -> np.ndarray:
-    """The GL projection matrix (gluPerspective): clip z in [-w, w] between near and far."""
-    f = 1.0 / np.tan(fovy / 2.0)
-    m = np.zeros((4, 4))
-    m[0, 0], m[1, 1] = f / aspect, f
-    m[2, 2], m[2, 3] = (far + near) / (near - far), 2.0 * far * near / (near - far)
-    m[3, 2] = -1.0
-    return m
-
-
-def roll(angle: float) -> np.ndarray:
-    """A rotation about the view axis (applied after the view matrix)."""
-    c, s = np.cos(angle), np.sin(angle)
-    m = np.eye(4)
-    m[:2, :2] = [[c, -s], [s, c]]
-    return m
+# The water grid's frame (x, y on the still surface, z up) in the y-up world of the camera
+# convention (docs/camera.md): pitched -90 deg about x, grid z -> world y, grid y -> world -z.
+GRID_TO_WORLD = camera.model(pitch=-math.pi / 2.0)
 
 
 @dataclass(frozen=True)
-class Camera:
-    """A pitched (looking down at `target`) and rolled camera; view_proj is what the vertex
-    program receives as sg_view_proj."""
-    eye: tuple = (-3.0, -22.0, 8.0)     # pitched down ~19 deg at the water grid
-    target: tuple = (0.0, -1.0, -1.0)
-    up: tuple = (0.0, 0.0, 1.0)
-    roll: float = 0.25           # rad about the view axis
-    fovy: float = 0.55           # rad
-    near: float = 0.5
-    far: float = 100.0
+class View:
+    """A pitched (looking down at the sea) and rolled camera over a mesh placed by `model`;
+    model_view_proj is what the vertex program receives as sg_model_view_proj."""
+    cam: camera.Camera = camera.Camera(eye=(-3.0, 8.0, 22.0), look_at=(0.0, -1.0, 1.0),
+                                       up=(0.0, 1.0, 0.0), roll=0.25, fov_y=0.55, near=0.5,
+                                       far=100.0)
+    model: tuple = tuple(map(tuple, GRID_TO_WORLD))
 
-    def view_proj(self, size: tuple[int, int]) -> np.ndarray:
+    def model_view_proj(self, size: tuple[int, int]) -> np.ndarray:
         w, h = size
-        return (perspective(self.fovy, w / h, self.near, self.far) @ roll(self.roll) @
-                look_at(self.eye, self.target, self.up))
+        return self.cam.view_projection(w / h, clip="gl") @ np.asarray(self.model)
 
 
 # -- the reference's rasterization -----------------------------------------------------------
@@ -100,11 +71,16 @@ class Camera:
 @dataclass
 class Visibility:
     """Per pixel: the triangle drawn there (-1: none), its three vertex indices, the
-    perspective-correct barycentrics (b0 + b1 + b2 = 1) and the window depth."""
+    perspective-correct barycentrics (b0 + b1 + b2 = 1) and the window depth; and the
+    window positions of the vertices and whether each triangle edge is a silhouette edge
+    of the mesh (a boundary edge, or one between a front- and a back-facing triangle)."""
     tri: np.ndarray        # (H, W) int
     vertices: np.ndarray   # (H, W, 3) int (0 where tri < 0)
     bary: np.ndarray       # (H, W, 3) float64
     depth: np.ndarray      # (H, W) float64 (1 where tri < 0)
+    window: np.ndarray | None = None          # (N, 3) window x, y, depth per vertex
+    silhouette_edges: np.ndarray | None = None  # (T, 3) bool: edge k of triangle t, from
+                                                # vertex k to vertex (k + 1) % 3
 
     @property
     def covered(self) -> np.ndarray:
@@ -175,7 +151,28 @@ def rasterize(clip: np.ndarray, tris: np.ndarray, size: tuple[int, int]) -> Visi
         tri_id[sl][take] = t
         verts[sl][take] = (i0, i1, i2)
         bary[sl][take] = q[take]
-    return Visibility(tri_id, verts, bary, depth)
+    return Visibility(tri_id, verts, bary, depth, win, _silhouette_edges(win, tris))
+
+
+def _silhouette_edges(win: np.ndarray, tris: np.ndarray) -> np.ndarray:
+    """(T, 3) whether edge k of triangle t is a silhouette edge seen from the camera: the
+    mesh's boundary, or an edge whose two triangles face opposite ways on screen."""
+    a, b, c = win[tris[:, 0], :2], win[tris[:, 1], :2], win[tris[:, 2], :2]
+    facing = np.sign((b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1]) -
+                     (b[:, 1] - a[:, 1]) * (c[:, 0] - a[:, 0]))
+    edges = np.stack([tris[:, [0, 1]], tris[:, [1, 2]], tris[:, [2, 0]]], 1)   # (T, 3, 2)
+    key = np.sort(edges, -1)
+    n = int(tris.max()) + 1
+    flat = (key[..., 0] * n + key[..., 1]).ravel()
+    order = np.argsort(flat, kind="stable")
+    uniq, start, count = np.unique(flat[order], return_index=True, return_counts=True)
+    owner = np.repeat(np.arange(len(tris)), 3)[order]
+    out = np.zeros(flat.shape, bool)
+    for s0, k in zip(start, count):
+        faces = owner[s0:s0 + k]
+        if k == 1 or len(set(facing[faces].tolist())) > 1:
+            out[order[s0:s0 + k]] = True
+    return out.reshape(-1, 3)
 
 
 def interpolate(vis: Visibility, per_vertex: np.ndarray) -> np.ndarray:
@@ -205,9 +202,11 @@ def near(va: np.ndarray, vb: np.ndarray, tris: np.ndarray) -> np.ndarray:
 def silhouette(vis: Visibility, tris: np.ndarray) -> np.ndarray:
     """Pixels within 1 px (8-neighbourhood) of a silhouette: of a pixel with a different
     coverage, or drawn with a triangle not near this pixel's on the mesh (`near`: an
-    occlusion edge or a fold, no continuous surface between the two samples). GL's
-    rasterization may put either side's surface there, so the raster comparison leaves
-    them out. Neighbours on near triangles are one surface: its values move continuously."""
+    occlusion edge, no continuous surface between the two samples), or whose centre lies
+    within 1.5 px of a silhouette edge (`Visibility.silhouette_edges`) of a triangle drawn
+    at it or next to it. GL's rasterization may put either side's surface there, so the
+    raster comparison leaves them out. Neighbours on near triangles away from silhouette
+    edges are one surface: its values move continuously."""
     h, w = vis.tri.shape
     pad_t = np.pad(vis.tri, 1, constant_values=-1)
     pad_v = np.pad(vis.vertices, ((1, 1), (1, 1), (0, 0)))
@@ -225,6 +224,51 @@ def silhouette(vis: Visibility, tris: np.ndarray) -> np.ndarray:
             if both.any():
                 apart[both] = ~near(vis.vertices[both], nv[both], tris)
             out |= (cov != ncov) | apart
+    if vis.silhouette_edges is not None:
+        out |= _near_silhouette_edges(vis, tris, 1.5)
+    return out
+
+
+def _near_silhouette_edges(vis: Visibility, tris, radius: float) -> np.ndarray:
+    """Pixels whose centre lies within `radius` px of a silhouette edge not hidden there:
+    the edge's depth at its point nearest the centre is not behind the surface the pixel
+    shows. A fold seen edge-on may cover a sample in float64 and miss it in float32 (or the
+    reverse), showing the surface behind, which the visibility buffer never sees."""
+    h, w = vis.tri.shape
+    out = np.zeros((h, w), bool)
+    t, k = np.nonzero(vis.silhouette_edges)
+    ends = np.stack([tris[t, k], tris[t, (k + 1) % 3]], -1)
+    for i0, i1 in np.unique(np.sort(ends, -1), axis=0):
+        a, b = vis.window[i0], vis.window[i1]
+        x0 = max(int(np.floor(min(a[0], b[0]) - radius)), 0)
+        x1 = min(int(np.ceil(max(a[0], b[0]) + radius)), w - 1)
+        y0 = max(int(np.floor(min(a[1], b[1]) - radius)), 0)
+        y1 = min(int(np.ceil(max(a[1], b[1]) + radius)), h - 1)
+        if x0 > x1 or y0 > y1:
+            continue
+        py, px = np.mgrid[y0:y1 + 1, x0:x1 + 1] + 0.5
+        d = b[:2] - a[:2]
+        f = np.clip(((px - a[0]) * d[0] + (py - a[1]) * d[1]) / max(d @ d, 1e-300), 0.0, 1.0)
+        dist = np.hypot(px - (a[0] + f * d[0]), py - (a[1] + f * d[1]))
+        z = a[2] + f * (b[2] - a[2])
+        seen = z <= vis.depth[y0:y1 + 1, x0:x1 + 1] + 1e-7
+        out[y0:y1 + 1, x0:x1 + 1] |= (dist <= radius) & seen
+    return out
+    ys, xs = np.nonzero(ok)
+    t = nt[ok]
+    p = np.stack([xs + 0.5, ys + 0.5], -1)
+    for k in range(3):
+        sil = vis.silhouette_edges[t, k]
+        if not sil.any():
+            continue
+        a = vis.window[tris[t[sil], k], :2]
+        b = vis.window[tris[t[sil], (k + 1) % 3], :2]
+        q = p[sil]
+        d = b - a
+        f = np.clip(np.sum((q - a) * d, -1) / np.maximum(np.sum(d * d, -1), 1e-300), 0.0, 1.0)
+        dist = np.linalg.norm(q - (a + f[:, None] * d), axis=-1)
+        hit = dist <= radius
+        out[ys[sil][hit], xs[sil][hit]] = True
     return out
 
 

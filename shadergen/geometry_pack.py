@@ -19,7 +19,7 @@ MESH_DOCS = {
             "(i, i+1, i+W) and (i+1, i+W+1, i+W), uint32 indices, 2 (W-1) (H-1) triangles, "
             "counter-clockwise where x runs right and y up",
 }
-CAMERA = {"uniform": "sg_view_proj", "type": "mat4",
+CAMERA = {"uniform": "sg_model_view_proj", "type": "mat4",
           "meaning": "projection * view: clip = M (position.xyz, 1) with column vectors, GL "
                      "clip space (z in [-w, w]); uploaded column-major (glUniformMatrix4fv "
                      "transpose = GL_FALSE)"}

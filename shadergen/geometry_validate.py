@@ -114,7 +114,7 @@ def shade_reference(technique: str, varyings: dict, params: dict) -> dict:
 
 def validate_geometry(technique: str, params: dict | None = None, *,
                       grid: tuple[int, int] = (48, 32), size: tuple[int, int] = (512, 384),
-                      camera: geometry.Camera = geometry.Camera(), backends=None,
+                      view: geometry.View = geometry.View(), backends=None,
                       seed: int = 0, sources: dict | None = None,
                       variants: dict | None = None) -> GeometryReport:
     """Every check of the geometry pass of `technique` (stage "vert"). `sources` replaces
@@ -133,7 +133,7 @@ def validate_geometry(technique: str, params: dict | None = None, *,
     ref = REFERENCES[technique](inputs, params)
     tol = t.tolerance.max_abs
     tris = geometry.MESHES[t.geometry["mesh"]](*grid)
-    view_proj = camera.view_proj(size)
+    view_proj = view.model_view_proj(size)
     vis = geometry.rasterize(geometry.clip_positions(ref[t.geometry["position"]], view_proj),
                              tris, size)
     pixels = shade_reference(technique, {o: geometry.interpolate(vis, ref[o])
@@ -205,12 +205,13 @@ def _one_backend(rep, t, name, params, inputs, ref, ref32, vis, pixels, tris, vi
             slack = _change_per_pixel(pixels[o], vis, tris)[keep] * 2.0 ** -bits
             diff = np.abs(drawn[o].astype(np.float64) - pixels[o])[keep].max(-1)
             diff = np.where(np.isfinite(diff), diff, np.inf)
-            k = int(np.argmax(diff - slack)) if diff.size else 0
+            k = int(np.argmax(diff)) if diff.size else 0
+            ratio = float(np.max(diff / (tol + slack))) if diff.size else 0.0
             rep.rows.append(Row(
-                "raster", name, o, float(diff.max()) if diff.size else 0.0,
+                "raster", name, o, float(diff[k]) if diff.size else 0.0,
                 tol + (float(slack[k]) if diff.size else 0.0), int(keep.sum()),
-                f"tolerance per pixel: {tol:g} + change per pixel x 2^-{bits} (shown: at the "
-                f"pixel nearest its own)", passed=bool(np.all(diff <= tol + slack))))
+                f"per-pixel tolerance {tol:g} + change/px x 2^-{bits} (shown at the largest "
+                f"error); worst error/tolerance {ratio:.2f}", passed=ratio <= 1.0))
 
 
 def _change_per_pixel(img: np.ndarray, vis: geometry.Visibility, tris) -> np.ndarray:

@@ -7,7 +7,7 @@ technique's uniforms and `sg_size` are loose uniforms of the default block, set 
 A fragment pass writes output N to colour attachment N; a compute pass stores output N to
 image unit N (rgba32f) and runs in 8x8 work groups. A geometry pass's vertex program
 (entry_vert.j2) takes input N as vertex attribute location N (vec4) and writes output <o> to
-the varying sg_v_<o>; gl_Position comes from the mat4 uniform sg_view_proj (docs/geometry.md).
+the varying sg_v_<o>; gl_Position comes from the mat4 uniform sg_model_view_proj (docs/geometry.md).
 """
 from __future__ import annotations
 
@@ -23,7 +23,7 @@ def complete(v, common: dict) -> dict:
         out["attributes"] = [{"name": t["name"], "location": t["index"], "type": "vec4",
                               "format": "float32x4"} for t in common["textures"]]
         out["textures"] = []                 # a vertex program samples nothing
-        out["uniforms"].append({"name": "sg_view_proj", "type": "mat4", "block": "default"})
+        out["uniforms"].append({"name": "sg_model_view_proj", "type": "mat4", "block": "default"})
         out["outputs"] = [{**o, "varying": f"sg_v_{o['name']}", "type": "vec4",
                            "transform_feedback": o["index"]} for o in common["outputs"]]
         return out

@@ -293,7 +293,7 @@ class GLSLRunner(Runner):
         """A geometry pass's vertex program per vertex (docs/geometry.md): input i of
         `textures` is vertex attribute i (vec4), one vertex per element of its (H, W, 4)
         array in row order; every output is captured by transform feedback (interleaved,
-        declared order) and returned in the same (H, W, 4) shape. sg_view_proj is identity
+        declared order) and returned in the same (H, W, 4) shape. sg_model_view_proj is identity
         unless given as a uniform: only the captured varyings are compared here."""
         import moderngl
         ctx, (w, h) = self.ctx, req.size
@@ -313,8 +313,8 @@ class GLSLRunner(Runner):
             for name, (typ, value) in req.uniforms.items():
                 if name in prog:
                     prog[name].value = tuple(value) if isinstance(value, (list, tuple)) else value
-            if "sg_view_proj" in prog and "sg_view_proj" not in req.uniforms:
-                prog["sg_view_proj"].value = tuple(np.eye(4, dtype=np.float32).ravel())
+            if "sg_model_view_proj" in prog and "sg_model_view_proj" not in req.uniforms:
+                prog["sg_model_view_proj"].value = tuple(np.eye(4, dtype=np.float32).ravel())
             out = ctx.buffer(reserve=n * 16 * len(req.outputs))
             buffers.append(out)
             # a draw needs a complete framebuffer even with the rasterizer discarded (a
@@ -348,7 +348,7 @@ class GLSLRunner(Runner):
         programs, GL rasterizing, into RGBA32F colour targets cleared to 0 and a 32-bit
         float depth buffer cleared to 1, with the pass's pipeline state (depth test "less"
         or none, depth write, cull none/back/front with counter-clockwise front faces).
-        sg_view_proj is `view_proj` (row-major numpy, clip = M @ p)."""
+        sg_model_view_proj is `view_proj` (row-major numpy, clip = M @ p)."""
         with self.ctx:
             return self._draw_mesh(vertex_source, fragment_source, attributes, indices,
                                    uniforms, view_proj, outputs, size, pipeline)
@@ -380,7 +380,7 @@ class GLSLRunner(Runner):
                     prog[name].value = tuple(value) if isinstance(value, (list, tuple)) else value
             if "sg_size" in prog:
                 prog["sg_size"].value = (w, h)
-            prog["sg_view_proj"].value = tuple(np.asarray(view_proj, np.float32).T.ravel())
+            prog["sg_model_view_proj"].value = tuple(np.asarray(view_proj, np.float32).T.ravel())
             colors = [ctx.texture((w, h), 4, dtype="f4") for _ in outputs]
             depth = ctx.depth_texture((w, h))
             made += colors + [depth]

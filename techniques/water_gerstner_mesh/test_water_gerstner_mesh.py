@@ -56,7 +56,7 @@ def test_visibility_buffer_samples_the_pixel_centres():
     g = api.default_inputs(T.name, size=(48, 32))
     p = ref.water_gerstner_mesh({"grid": g["grid"]}, DEFAULTS)["position"]
     size = (96, 72)
-    clip = geometry.clip_positions(p, geometry.Camera().view_proj(size))
+    clip = geometry.clip_positions(p, geometry.View().model_view_proj(size))
     tris = geometry.grid_mesh(48, 32)
     vis = geometry.rasterize(clip, tris, size)
     assert vis.covered.mean() > 0.5                      # the sea fills most of the view
@@ -75,12 +75,12 @@ def test_visibility_buffer_samples_the_pixel_centres():
 
 
 def test_the_camera_is_pitched_and_rolled():
-    cam = geometry.Camera()
-    view = geometry.roll(cam.roll) @ geometry.look_at(cam.eye, cam.target, cam.up)
-    forward = -view[2, :3]
-    assert forward[2] < -0.2                         # looking down at the sea
-    right = view[0, :3]
-    assert abs(right[2]) > 0.1                       # the horizon tilted: rolled
+    cam = geometry.View().cam
+    yaw, pitch, roll = cam.angles()
+    assert pitch < -0.2                             # looking down at the sea
+    assert abs(roll) > 0.2                          # the horizon tilted: rolled
+    # the grid's z (up) is the world's y (up) under the model matrix
+    assert np.allclose(geometry.GRID_TO_WORLD @ [0.0, 0.0, 1.0, 0.0], [0.0, 1.0, 0.0, 0.0])
 
 
 @pytest.mark.parametrize("size", [(512, 384)])
