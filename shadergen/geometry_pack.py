@@ -25,6 +25,37 @@ CAMERA = {"uniform": "sg_model_view_proj", "type": "mat4",
                      "transpose = GL_FALSE)"}
 
 
+# the vertex grid a pack ships for each geometry pass: validation's mesh input at this size
+MESH_GRID = (48, 32)
+# the view validation draws with, for a host that has no camera of its own (docs/geometry.md)
+VIEW_SIZE = (512, 384)
+
+
+def mesh_file(v: Variant) -> str:
+    """The pack path of the pass's vertex buffer: validation's mesh input (seed 0) at
+    MESH_GRID, float32 RGBA per vertex, little-endian, row order (vertex i at 16 i)."""
+    return f"{v.material}/{v.slot}.mesh.f32"
+
+
+def mesh_bytes(v: Variant) -> bytes:
+    import numpy as np
+    from .inputs import make_inputs, quantize
+    t = v.technique
+    name = next(iter(t.inputs))
+    a = make_inputs({name: t.inputs[name]}, MESH_GRID, 0)[name]
+    return np.ascontiguousarray(quantize(a.astype(np.float64), t.inputs[name].format),
+                                "<f4").tobytes()
+
+
+def view_json() -> dict:
+    from .geometry import View
+    m = View().model_view_proj(VIEW_SIZE)
+    return {"size": list(VIEW_SIZE),
+            "model_view_proj": [[float(x) for x in row] for row in m],
+            "doc": "the pitched and rolled view validation draws the pass with (row-major, "
+                   "column vectors: upload its transpose as GLSL's column-major mat4)"}
+
+
 def _rasters(v: Variant) -> bool:
     return "raster" in v.target.stages
 
@@ -47,7 +78,8 @@ def geometry_json(v: Variant, fragment: str | None) -> dict:
     g = t.geometry
     out = {
         "mesh": {"generator": g["mesh"], "input": next(iter(t.inputs)),
-                 "doc": MESH_DOCS[g["mesh"]]},
+                 "doc": MESH_DOCS[g["mesh"]], "file": mesh_file(v),
+                 "vertices": list(MESH_GRID)},
         "vertex_layout": [{"attribute": name, "location": n, "binding": n,
                            "format": "float32x4", "offset": 0, "stride": 16, "rate": "vertex"}
                           for n, name in enumerate(t.inputs)],
@@ -57,7 +89,7 @@ def geometry_json(v: Variant, fragment: str | None) -> dict:
         out["rasterization"] = ("none: this target computes the per-vertex outputs (a kernel "
                                 "over the vertex buffers); the GL targets draw the pass")
         return out
-    out["camera"] = dict(CAMERA)
+    out["camera"] = {**CAMERA, "validation_view": view_json()}
     out["stage_interface"] = [{"output": o, "varying": f"sg_v_{o}", "type": "vec4",
                                "interpolation": "smooth"} for o in t.outputs]
     out["fragment"] = {

@@ -200,18 +200,29 @@ def _one_backend(rep, t, name, params, inputs, ref, ref32, vis, pixels, tris, vi
         drawn = runner.draw_mesh(vsrc, fsrc, inputs, tris, uniforms, view_proj,
                                  list(t.geometry["targets"]), rep.size, t.geometry)
         bits = runner.subpixel_bits() if hasattr(runner, "subpixel_bits") else 4
-        keep = cov & ~sil
-        for o in t.geometry["targets"]:
-            slack = _change_per_pixel(pixels[o], vis, tris)[keep] * 2.0 ** -bits
-            diff = np.abs(drawn[o].astype(np.float64) - pixels[o])[keep].max(-1)
-            diff = np.where(np.isfinite(diff), diff, np.inf)
-            k = int(np.argmax(diff)) if diff.size else 0
-            ratio = float(np.max(diff / (tol + slack))) if diff.size else 0.0
-            rep.rows.append(Row(
-                "raster", name, o, float(diff[k]) if diff.size else 0.0,
-                tol + (float(slack[k]) if diff.size else 0.0), int(keep.sum()),
-                f"per-pixel tolerance {tol:g} + change/px x 2^-{bits} (shown at the largest "
-                f"error); worst error/tolerance {ratio:.2f}", passed=ratio <= 1.0))
+        rep.rows += raster_rows(name, drawn, pixels, vis, tris, sil, tol, bits,
+                                list(t.geometry["targets"]))
+
+
+def raster_rows(backend: str, drawn: dict, pixels: dict, vis, tris, sil, tol: float,
+                bits: int, outputs: list[str]) -> list[Row]:
+    """GL's raster (`drawn`, target -> (H, W, 4)) against the reference's pixels where both
+    cover, silhouette pixels left out; per pixel the tolerance is `tol` plus the reference's
+    change per pixel times 2^-bits (the window snapping GL_SUBPIXEL_BITS allows)."""
+    keep = vis.covered & ~sil
+    rows = []
+    for o in outputs:
+        slack = _change_per_pixel(pixels[o], vis, tris)[keep] * 2.0 ** -bits
+        diff = np.abs(np.asarray(drawn[o], np.float64) - pixels[o])[keep].max(-1)
+        diff = np.where(np.isfinite(diff), diff, np.inf)
+        k = int(np.argmax(diff)) if diff.size else 0
+        ratio = float(np.max(diff / (tol + slack))) if diff.size else 0.0
+        rows.append(Row(
+            "raster", backend, o, float(diff[k]) if diff.size else 0.0,
+            tol + (float(slack[k]) if diff.size else 0.0), int(keep.sum()),
+            f"per-pixel tolerance {tol:g} + change/px x 2^-{bits} (shown at the largest "
+            f"error); worst error/tolerance {ratio:.2f}", passed=ratio <= 1.0))
+    return rows
 
 
 def _change_per_pixel(img: np.ndarray, vis: geometry.Visibility, tris) -> np.ndarray:

@@ -15,7 +15,7 @@ from pathlib import Path
 from . import __version__, binaries, camera, ir, jsonfmt
 from .atomic import Reuse, Written, write_folder, write_if_changed
 from .bindings import interface
-from .geometry_pack import fragment_file, geometry_json
+from .geometry_pack import fragment_file, geometry_json, mesh_bytes, mesh_file
 from .catalog import techniques
 from .errors import fail
 from .pack_checks import (MAX_MANIFEST_BYTES, MAX_PACK_SOURCE_BYTES, include_line,
@@ -262,6 +262,8 @@ def write_pack_files(pack: Pack, dest: Path, depfile: Path | None = None) -> Wri
     files = {e.variant.file: e.file_spec() for e in pack.entries}
     files.update((fragment_file(e.variant), e.fragment_source.encode())
                  for e in pack.entries if e.fragment_source is not None)
+    files.update((mesh_file(e.variant), mesh_bytes(e.variant))     # geometry passes' meshes
+                 for e in pack.entries if e.variant.stage == "vert")
     for e in pack.entries:              # compiled forms (target.toml [binary]: SPIR-V)
         if binaries.declared(e.variant.target):
             files[binaries.file_for(e.variant)] = e.binary_spec()
