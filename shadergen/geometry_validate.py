@@ -116,11 +116,13 @@ def validate_geometry(technique: str, params: dict | None = None, *,
                       grid: tuple[int, int] = (48, 32), size: tuple[int, int] = (512, 384),
                       view: geometry.View = geometry.View(), backends=None,
                       seed: int = 0, sources: dict | None = None,
-                      variants: dict | None = None) -> GeometryReport:
+                      variants: dict | None = None,
+                      fragments: dict | None = None) -> GeometryReport:
     """Every check of the geometry pass of `technique` (stage "vert"). `sources` replaces
     a target's generated vertex program ({target: source}: a planted error, or a pack's
     file); `variants` ({target: Variant}) gives the programs' entry points and parameters
-    (a pack's; default: the API's, from `params`)."""
+    (a pack's; default: the API's, from `params`); `fragments` ({target: source}) the raster
+    fragment programs GL draws with (a pack's files)."""
     t = techniques()[technique]
     if t.stage != "vert" or "fragment" not in t.geometry:
         raise fail(f"{technique} is not a geometry technique (stage = \"vert\" with a "
@@ -149,14 +151,15 @@ def validate_geometry(technique: str, params: dict | None = None, *,
             continue
         try:
             _one_backend(rep, t, name, params, inputs, ref, ref32, vis, pixels, tris,
-                         view_proj, sil, tol, (sources or {}).get(name), variants or {})
+                         view_proj, sil, tol, (sources or {}).get(name), variants or {},
+                         (fragments or {}).get(name))
         except BackendUnavailable as e:
             rep.skipped[name] = str(e)
     return rep
 
 
 def _one_backend(rep, t, name, params, inputs, ref, ref32, vis, pixels, tris, view_proj,
-                 sil, tol, planted, variants):
+                 sil, tol, planted, variants, fragment):
     tg = targets()[name]
     runner = get_runner(tg.runner)
     has_vertex = tg.emits(t.name)
@@ -196,7 +199,7 @@ def _one_backend(rep, t, name, params, inputs, ref, ref32, vis, pixels, tris, vi
     # GL's own rasterization of the mesh
     if has_vertex and hasattr(runner, "draw_mesh"):
         vsrc = planted or render_variant(v)
-        fsrc = render_geometry_fragment(v, "raster")
+        fsrc = fragment or render_geometry_fragment(v, "raster")
         drawn = runner.draw_mesh(vsrc, fsrc, inputs, tris, uniforms, view_proj,
                                  list(t.geometry["targets"]), rep.size, t.geometry)
         bits = runner.subpixel_bits() if hasattr(runner, "subpixel_bits") else 4
@@ -263,7 +266,9 @@ def validate_pack_geometry(pack, only=None, seed: int = 0) -> list[GeometryRepor
         rep = validate_geometry(v.technique.name, {k: p.value for k, p in v.params.items()},
                                 backends=names, seed=seed,
                                 sources={e.variant.target.name: e.source for e in entries},
-                                variants={e.variant.target.name: e.variant for e in entries})
+                                variants={e.variant.target.name: e.variant for e in entries},
+                                fragments={e.variant.target.name: e.fragment_source
+                                           for e in entries if e.fragment_source})
         rep.technique = f"{material}.{slot} ({v.technique.name})"
         out.append(rep)
     return out

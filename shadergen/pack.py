@@ -385,6 +385,26 @@ def _unhashed(vj: dict) -> dict:
     return out
 
 
+def _shipped_fragment(mpath: Path, root: Path, vj: dict) -> str | None:
+    """A geometry pass's fragment program from disk (None where its target ships none)."""
+    frag = (vj.get("geometry") or {}).get("fragment")
+    if not isinstance(frag, dict) or not isinstance(frag.get("file"), str):
+        return None
+    path = (mpath.parent / frag["file"]).resolve()
+    if root not in path.parents:
+        raise _pack_error(mpath, f"fragment program {shown(frag['file'])} lies outside the pack")
+    try:
+        return read_regular(path, MAX_PACK_SOURCE_BYTES).decode("utf-8")
+    except (NotRegular, TooLarge) as e:
+        raise _pack_error(mpath, f"fragment program {frag['file']} {e.strerror}")
+    except OSError as e:
+        raise fail(f"{mpath}: missing fragment program {frag['file']}: {e.strerror}",
+                   code="E-pack")
+    except UnicodeDecodeError as e:
+        raise _pack_error(mpath, f"fragment program {frag['file']} is not UTF-8 text "
+                                 f"({e.reason} at byte {e.start})")
+
+
 def load_pack(folder: Path) -> Pack:
     """Read a pack from disk (sources as they are now, even if edited after the build).
     The manifest is checked against this shadergen: its version, the techniques' declared
@@ -468,6 +488,8 @@ def load_pack(folder: Path) -> Pack:
                 raise fail(f"{mpath}: missing compiled {binaries.file_for(v)}: {e.strerror}",
                            code="E-pack")
         entry = PackEntry(v, src, shipped)
+        if v.stage == "vert":      # the fragment program as shipped (validated as it is)
+            entry._fragment, entry._fragment_checked = _shipped_fragment(mpath, root, vj), True
         # everything but the hash (sources may be edited on purpose) must be what this
         # shadergen would write for that variant: entry point, inputs, outputs, uniforms
         expected = _unhashed(_variant_json(entry))

@@ -97,11 +97,15 @@ def check_variant(v: Variant) -> StrictResult:
 
 def check_pack_folder(folder: Path) -> list[StrictResult]:
     """Strict-check every source file of a pack on disk (as shipped), each for its stage."""
+    from .geometry_pack import fragment_file
     from .pack import load_pack
-    return [check_forms(e.variant.target, e.source, e.variant.file,
-                        e.variant.target.stage_for(e.variant.technique.stage),
-                        e.variant.technique.filters_linearly)
-            for e in load_pack(folder).entries]
+    entries = load_pack(folder).entries
+    out = [check_forms(e.variant.target, e.source, e.variant.file,
+                       e.variant.target.stage_for(e.variant.technique.stage),
+                       e.variant.technique.filters_linearly) for e in entries]
+    # a geometry pass's fragment program, shipped beside its vertex program
+    return out + [check_source(e.variant.target, e.fragment_source, fragment_file(e.variant),
+                               "raster") for e in entries if e.fragment_source is not None]
 
 
 def check_stage(t: Target, body: str, stage: str, textures=(), outputs=("out",),

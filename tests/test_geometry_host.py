@@ -107,3 +107,23 @@ def test_a_missing_mesh_file_is_a_pack_error(work, tmp_path):
     (pack / "ocean_mesh" / "geometry.mesh.f32").unlink()
     r = _host(work, pack, tmp_path / "out", "glsl")
     assert r.returncode == 2 and "geometry.mesh.f32" in r.stderr
+
+
+def test_validation_draws_the_shipped_fragment_program(work, tmp_path):
+    """`shadergen validate PACK` draws GL's raster with the fragment program as the pack
+    holds it: an edit there (the tangent's handedness) fails the raster check."""
+    import shutil
+    from shadergen.geometry_validate import validate_pack_geometry
+    from shadergen.pack import load_pack
+    pack = tmp_path / "pack"
+    shutil.copytree(work["pack"], pack)
+    (rep,) = validate_pack_geometry(load_pack(pack), only=["glsl"])
+    assert rep.ok, rep.table()
+    frag = pack / "ocean_mesh" / "geometry.frag"
+    text = frag.read_text()
+    old = "sg_out_tangent = vec4(sg_t, sg_in_tangent.w);"
+    assert old in text
+    frag.write_text(text.replace(old, "sg_out_tangent = vec4(sg_t, -sg_in_tangent.w);"))
+    (rep,) = validate_pack_geometry(load_pack(pack), only=["glsl"])
+    bad = {(r.stage, r.output) for r in rep.rows if not r.ok}
+    assert bad == {("raster", "tangent")}
