@@ -15,6 +15,7 @@ from pathlib import Path
 from . import __version__, binaries, camera, ir, jsonfmt, precision_modes
 from .atomic import Reuse, Written, write_folder, write_if_changed
 from .bindings import interface
+from .geometry_pack import fragment_file, geometry_json, mesh_bytes, mesh_file
 from .catalog import techniques
 from .errors import fail
 from .pack_checks import (MAX_MANIFEST_BYTES, MAX_PACK_SOURCE_BYTES, include_line,
@@ -52,10 +53,22 @@ class PackEntry:
     source: str
     shipped_binary: bytes | None = None   # as read from a pack on disk (load_pack)
     _compiled: bytes | None = field(default=None, repr=False, compare=False)
+    _fragment: str | None = field(default=None, repr=False, compare=False)
+    _fragment_checked: bool = field(default=False, repr=False, compare=False)
 
     @property
     def sha256(self) -> str:
         return hashlib.sha256(self.source.encode()).hexdigest()
+
+    @property
+    def fragment_source(self) -> str | None:
+        """A geometry pass's fragment program (GL targets: the raster form a host draws
+        after this vertex program; docs/geometry.md), None for every other program."""
+        if not self._fragment_checked:
+            from .geometry_pack import fragment_source
+            self._fragment = fragment_source(self.variant)
+            self._fragment_checked = True
+        return self._fragment
 
     def file_spec(self) -> bytes | Reuse:
         """What write_pack writes for it (atomic.write_folder's spelling)."""
@@ -149,6 +162,7 @@ def _variant_json(e: PackEntry) -> dict:
         "interface": interface(v),
         "pipeline": SCREEN_PIPELINE if v.stage == "frag" else None,
         **({"camera": _camera_json(v)} if t.camera else {}),
+        **({"geometry": geometry_json(v, e.fragment_source)} if v.stage == "vert" else {}),
     }
 
 
@@ -249,6 +263,10 @@ def write_pack_files(pack: Pack, dest: Path, depfile: Path | None = None) -> Wri
     dest = Path(dest)
     check_replaceable(dest, inside(depfile, dest))
     files = {e.variant.file: e.file_spec() for e in pack.entries}
+    files.update((fragment_file(e.variant), e.fragment_source.encode())
+                 for e in pack.entries if e.fragment_source is not None)
+    files.update((mesh_file(e.variant), mesh_bytes(e.variant))     # geometry passes' meshes
+                 for e in pack.entries if e.variant.stage == "vert")
     for e in pack.entries:              # compiled forms (target.toml [binary]: SPIR-V)
         if binaries.declared(e.variant.target):
             files[binaries.file_for(e.variant)] = e.binary_spec()
@@ -362,7 +380,32 @@ def _unhashed(vj: dict) -> dict:
     out = {k: x for k, x in vj.items() if k != "sha256"}
     if isinstance(out.get("binary"), dict):
         out["binary"] = {k: x for k, x in out["binary"].items() if k != "sha256"}
+    if isinstance(out.get("geometry"), dict) and isinstance(out["geometry"].get("fragment"),
+                                                            dict):
+        g = dict(out["geometry"])
+        g["fragment"] = {k: x for k, x in g["fragment"].items() if k != "sha256"}
+        out["geometry"] = g
     return out
+
+
+def _shipped_fragment(mpath: Path, root: Path, vj: dict) -> str | None:
+    """A geometry pass's fragment program from disk (None where its target ships none)."""
+    frag = (vj.get("geometry") or {}).get("fragment")
+    if not isinstance(frag, dict) or not isinstance(frag.get("file"), str):
+        return None
+    path = (mpath.parent / frag["file"]).resolve()
+    if root not in path.parents:
+        raise _pack_error(mpath, f"fragment program {shown(frag['file'])} lies outside the pack")
+    try:
+        return read_regular(path, MAX_PACK_SOURCE_BYTES).decode("utf-8")
+    except (NotRegular, TooLarge) as e:
+        raise _pack_error(mpath, f"fragment program {frag['file']} {e.strerror}")
+    except OSError as e:
+        raise fail(f"{mpath}: missing fragment program {frag['file']}: {e.strerror}",
+                   code="E-pack")
+    except UnicodeDecodeError as e:
+        raise _pack_error(mpath, f"fragment program {frag['file']} is not UTF-8 text "
+                                 f"({e.reason} at byte {e.start})")
 
 
 def load_pack(folder: Path) -> Pack:
@@ -449,6 +492,8 @@ def load_pack(folder: Path) -> Pack:
                 raise fail(f"{mpath}: missing compiled {binaries.file_for(v)}: {e.strerror}",
                            code="E-pack")
         entry = PackEntry(v, src, shipped)
+        if v.stage == "vert":      # the fragment program as shipped (validated as it is)
+            entry._fragment, entry._fragment_checked = _shipped_fragment(mpath, root, vj), True
         # everything but the hash (sources may be edited on purpose) must be what this
         # shadergen would write for that variant: entry point, inputs, outputs, uniforms
         expected = _unhashed(_variant_json(entry))
