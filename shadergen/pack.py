@@ -12,9 +12,10 @@ import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from . import __version__, binaries, ir, jsonfmt
+from . import __version__, binaries, camera, ir, jsonfmt, precision_modes
 from .atomic import Reuse, Written, scan, write_folder, write_if_changed
 from .bindings import interface
+from .geometry_pack import fragment_file, geometry_json, mesh_bytes, mesh_file
 from .catalog import techniques
 from .errors import ExitCode, fail
 from .pack_checks import (MAX_MANIFEST_BYTES, MAX_PACK_SOURCE_BYTES, include_line,
@@ -37,6 +38,9 @@ CONVENTIONS = {
     "sg_size": "the program's output size in pixels (ivec2 / int2): set it on every program",
     "formats": "float32 | float16 | unorm8: how a resource is stored (RGBA); a program reads "
                "and writes float values, the host stores them in the declared format",
+    # the one camera convention (shadergen/camera.py, docs/camera.md); each variant that
+    # reads the camera names the uniforms carrying it (`camera`)
+    "camera": camera.CONVENTION,
 }
 # A screen pass is one full-screen draw, no blending, depth or culling.
 SCREEN_PIPELINE = {"blend": "none", "depth_test": False, "depth_write": False,
@@ -49,10 +53,22 @@ class PackEntry:
     source: str
     shipped_binary: bytes | None = None   # as read from a pack on disk (load_pack)
     _compiled: bytes | None = field(default=None, repr=False, compare=False)
+    _fragment: str | None = field(default=None, repr=False, compare=False)
+    _fragment_checked: bool = field(default=False, repr=False, compare=False)
 
     @property
     def sha256(self) -> str:
         return hashlib.sha256(self.source.encode()).hexdigest()
+
+    @property
+    def fragment_source(self) -> str | None:
+        """A geometry pass's fragment program (GL targets: the raster form a host draws
+        after this vertex program; docs/geometry.md), None for every other program."""
+        if not self._fragment_checked:
+            from .geometry_pack import fragment_source
+            self._fragment = fragment_source(self.variant)
+            self._fragment_checked = True
+        return self._fragment
 
     def file_spec(self) -> bytes | Reuse:
         """What write_pack writes for it (atomic.write_folder's spelling)."""
@@ -93,6 +109,7 @@ class Pack:
     source_file: str = ""
     error_budget: float | None = None    # the scene's, tightening every tolerance
     frame: dict | None = None            # frame.Frame.to_json() with each pass's programs
+    precision: str = "high"              # the scene's precision mode (precision_modes.py)
 
     @property
     def support(self) -> dict[str, str]:
@@ -130,6 +147,8 @@ class Pack:
         }
         if self.frame is not None:
             m["frame"] = self.frame
+        m["precision"] = precision_modes.manifest(
+            self.precision, [targets()[n] for n in m["targets"]])
         return m
 
 
@@ -148,7 +167,19 @@ def _variant_json(e: PackEntry) -> dict:
             e.binary).hexdigest()}} if binaries.declared(v.target) else {}),
         "interface": interface(v),
         "pipeline": SCREEN_PIPELINE if v.stage == "frag" else None,
+        **({"camera": _camera_json(v)} if t.camera else {}),
+        **({"geometry": geometry_json(v, e.fragment_source)} if v.stage == "vert" else {}),
     }
+
+
+def _camera_json(v) -> dict:
+    """What a host fills from its own camera (docs/camera.md): the target's clip space and,
+    per camera quantity, the parameter carrying it and its uniform (None: folded into the
+    source at the scene's value)."""
+    return {"clip_space": camera.clip_space(v.target),
+            "quantities": {q: {"param": p, "uniform": uniform_name(p)
+                               if v.params[p].uniform else None}
+                           for q, p in sorted(v.technique.camera.items())}}
 
 
 def _frame_json(plan: Plan) -> dict | None:
@@ -186,7 +217,7 @@ def build_pack(plan: Plan, entry=None) -> Pack:
                                      rendered.setdefault(v.file, render_variant(v))))
     return Pack(plan.scene.name, plan.scene.resolution, [entry(v) for v in plan.variants],
                 Path(plan.scene.file).name, plan.scene.settings.get("error_budget"),
-                _frame_json(plan))
+                _frame_json(plan), plan.scene.settings.get("precision", "high"))
 
 
 def _manifest_of(folder: Path) -> dict | None:
@@ -283,6 +314,10 @@ def write_pack_files(pack: Pack, dest: Path, depfile: Path | None = None,
     dest = Path(dest)
     check_replaceable(dest, inside(depfile, dest), known)
     files = {e.variant.file: e.file_spec() for e in pack.entries}
+    files.update((fragment_file(e.variant), e.fragment_source.encode())
+                 for e in pack.entries if e.fragment_source is not None)
+    files.update((mesh_file(e.variant), mesh_bytes(e.variant))     # geometry passes' meshes
+                 for e in pack.entries if e.variant.stage == "vert")
     for e in pack.entries:              # compiled forms (target.toml [binary]: SPIR-V)
         if binaries.declared(e.variant.target):
             files[binaries.file_for(e.variant)] = e.binary_spec()
@@ -396,7 +431,32 @@ def _unhashed(vj: dict) -> dict:
     out = {k: x for k, x in vj.items() if k != "sha256"}
     if isinstance(out.get("binary"), dict):
         out["binary"] = {k: x for k, x in out["binary"].items() if k != "sha256"}
+    if isinstance(out.get("geometry"), dict) and isinstance(out["geometry"].get("fragment"),
+                                                            dict):
+        g = dict(out["geometry"])
+        g["fragment"] = {k: x for k, x in g["fragment"].items() if k != "sha256"}
+        out["geometry"] = g
     return out
+
+
+def _shipped_fragment(mpath: Path, root: Path, vj: dict) -> str | None:
+    """A geometry pass's fragment program from disk (None where its target ships none)."""
+    frag = (vj.get("geometry") or {}).get("fragment")
+    if not isinstance(frag, dict) or not isinstance(frag.get("file"), str):
+        return None
+    path = (mpath.parent / frag["file"]).resolve()
+    if root not in path.parents:
+        raise _pack_error(mpath, f"fragment program {shown(frag['file'])} lies outside the pack")
+    try:
+        return read_regular(path, MAX_PACK_SOURCE_BYTES).decode("utf-8")
+    except (NotRegular, TooLarge) as e:
+        raise _pack_error(mpath, f"fragment program {frag['file']} {e.strerror}")
+    except OSError as e:
+        raise fail(f"{mpath}: missing fragment program {frag['file']}: {e.strerror}",
+                   code="E-pack")
+    except UnicodeDecodeError as e:
+        raise _pack_error(mpath, f"fragment program {frag['file']} is not UTF-8 text "
+                                 f"({e.reason} at byte {e.start})")
 
 
 def load_pack(folder: Path) -> Pack:
@@ -435,6 +495,7 @@ def load_pack(folder: Path) -> Pack:
     budget = m.get("error_budget")
     if budget is not None and not (type(budget) in (int, float) and 0 < budget <= 1):
         raise _pack_error(mpath, f"error_budget {budget!r} is not a number in (0, 1]")
+    mode = _precision_of(mpath, m)
     cat, tgt, entries, root = techniques(), targets(), [], mpath.parent.resolve()
     uses: set[tuple[str, str, str]] = set()
     read: dict[Path, str] = {}          # a program several materials share is read once
@@ -454,7 +515,7 @@ def load_pack(folder: Path) -> Pack:
             raise _pack_error(mpath, f"source {shown(vj['file'])} lies outside the pack")
         t = cat[vj["technique"]]
         v = Variant(vj["material"], vj["slot"], t, tgt[vj["target"]],
-                    _checked_params(mpath, vj, t))
+                    _checked_params(mpath, vj, t), precision=mode)
         try:
             src = read[path] if path in read else \
                 read.setdefault(path, read_regular(path, MAX_PACK_SOURCE_BYTES).decode("utf-8"))
@@ -485,6 +546,8 @@ def load_pack(folder: Path) -> Pack:
                 raise fail(f"{mpath}: missing compiled {binaries.file_for(v)}: {e.strerror}",
                            code="E-pack")
         entry = PackEntry(v, src, shipped)
+        if v.stage == "vert":      # the fragment program as shipped (validated as it is)
+            entry._fragment, entry._fragment_checked = _shipped_fragment(mpath, root, vj), True
         # everything but the hash (sources may be edited on purpose) must be what this
         # shadergen would write for that variant: entry point, inputs, outputs, uniforms
         expected = _unhashed(_variant_json(entry))
@@ -502,4 +565,22 @@ def load_pack(folder: Path) -> Pack:
     frame = m.get("frame")
     if frame is not None and not isinstance(frame, dict):
         raise _pack_error(mpath, "frame is not an object")
-    return Pack(m["scene"], tuple(res), entries, m.get("source", ""), budget, frame)
+    return Pack(m["scene"], tuple(res), entries, m.get("source", ""), budget, frame, mode)
+
+
+def _precision_of(mpath: Path, m: dict) -> str:
+    """The pack's precision mode: its manifest's "precision" entry must be what this
+    shadergen writes for that mode (a host builds and stores by it)."""
+    p = m.get("precision")
+    if p is None:              # written before packs carried the mode: high
+        return "high"
+    mode = p.get("mode") if isinstance(p, dict) else None
+    if mode not in precision_modes.MODES:
+        raise _pack_error(mpath, f"precision {shown(str(mode))} is not one of "
+                                 f"{', '.join(precision_modes.MODES)}")
+    names = m.get("targets") if isinstance(m.get("targets"), list) else []
+    want = precision_modes.manifest(mode, [targets()[n] for n in names if n in targets()])
+    if p != want:
+        raise _pack_error(mpath, f"precision entry differs from what this shadergen writes "
+                                 f"for mode {mode}")
+    return mode

@@ -29,16 +29,20 @@ class Variant:
     target: Target
     params: dict[str, ir.ParamValue]
     span: Span | None = None
+    precision: str = "high"      # the scene's precision mode (precision_modes.py)
 
     @functools.cached_property
     def specialisation(self) -> str:
-        """What its program computes, less the target: the technique and its parameters
+        """What its program computes, less the target: the technique, its parameters
         (constants by value, uniforms by name and type; a uniform's default is the
-        manifest's, never the source's). Variants of one target with the same
+        manifest's, never the source's) and the scene's precision mode. Variants of one target with the same
         specialisation are one program, byte for byte, whatever material uses it."""
         params = [(p.name, p.type, p.uniform, None if p.uniform else p.value)
                   for _, p in sorted(self.params.items())]
-        return json.dumps([self.technique.name, params])    # no dicts: the default encoder
+        spec = [self.technique.name, params]
+        if self.precision != "high":     # the scene's precision mode defines macros in it
+            spec.append(self.precision)
+        return json.dumps(spec)          # no dicts: the default encoder
 
     @functools.cached_property
     def program(self) -> str:
@@ -55,7 +59,7 @@ class Variant:
     def file(self) -> str:
         """Its source in the pack: one file per program, which every material using that
         program shares (the manifest names each use)."""
-        return f"{self.program}.{self.target.file_ext}"
+        return f"{self.program}.{self.target.file_ext_for(self.stage)}"
 
     @property
     def stage(self) -> str:
@@ -181,20 +185,29 @@ def make_plan(scene: ir.Scene, only_targets: list[str] | None = None) -> Plan:
     cat, tgt = techniques(), targets()
     frame = build_frame(scene)
     names = [t for t in scene.targets if only_targets is None or t in only_targets]
-    variants = [Variant(m.name, u.slot, cat[u.technique], tgt[t], u.params, u.span)
+    mode = scene.settings.get("precision", "high")
+    variants = [Variant(m.name, u.slot, cat[u.technique], tgt[t], u.params, u.span, mode)
                 for m in scene.materials for u in m.uses for t in names]
     for name, span in _scene_passes(scene):
         t = cat[name]
         defaults = {n: ir.ParamValue(n, p.type, p.default) for n, p in t.params.items()}
-        variants += [Variant(SCENE_PASS, t.slot, t, tgt[tn], defaults, span) for tn in names]
+        variants += [Variant(SCENE_PASS, t.slot, t, tgt[tn], defaults, span, mode)
+                     for tn in names]
     # a target emits only the techniques it has a form of (Target.emits): the rest is noted
     notes = []
     for tn in names:
         lacking = sorted({v.technique.name for v in variants
                           if v.target.name == tn and not v.target.emits(v.technique.name)})
-        if lacking:
-            notes.append(f"target {tn} has no form of {', '.join(lacking)}: not emitted for "
+        # a vertex program where the target has no vertex entry point: said as such
+        staged = [n for n in lacking if cat[n].stage == "vert" and
+                  "vert" not in tgt[tn].stages]
+        listed = [n for n in lacking if n not in staged]
+        if listed:
+            notes.append(f"target {tn} has no form of {', '.join(listed)}: not emitted for "
                          f"{tn} (targets/{tgt[tn].folder.name}/target.toml `techniques`)")
+        if staged:
+            notes.append(f"target {tn} has no vertex stage for {', '.join(staged)}: not "
+                         f"emitted for {tn} (docs/geometry.md)")
     if frame is not None:
         live = {(p.material, p.slot) for p in frame.passes}
         variants = [v for v in variants if (v.material, v.slot) in live]
