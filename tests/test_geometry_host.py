@@ -100,13 +100,21 @@ def test_the_host_follows_the_manifests_pipeline_state(work, tmp_path):
     assert not all(row.ok for row in rows)
 
 
+def _geometry(pack: Path) -> dict:
+    """The glsl geometry pass's `geometry` key of the manifest."""
+    (v,) = [v for v in json.loads((pack / "manifest.json").read_text())["variants"]
+            if v["target"] == "glsl" and v.get("geometry")]
+    return v["geometry"]
+
+
 def test_a_missing_mesh_file_is_a_pack_error(work, tmp_path):
     import shutil
     pack = tmp_path / "pack"
     shutil.copytree(work["pack"], pack)
-    (pack / "ocean_mesh" / "geometry.mesh.f32").unlink()
+    mesh = _geometry(pack)["mesh"]["file"]          # named by program: ask the manifest
+    (pack / mesh).unlink()
     r = _host(work, pack, tmp_path / "out", "glsl")
-    assert r.returncode == 2 and "geometry.mesh.f32" in r.stderr
+    assert r.returncode == 2 and mesh in r.stderr
 
 
 def test_validation_draws_the_shipped_fragment_program(work, tmp_path):
@@ -119,7 +127,7 @@ def test_validation_draws_the_shipped_fragment_program(work, tmp_path):
     shutil.copytree(work["pack"], pack)
     (rep,) = validate_pack_geometry(load_pack(pack), only=["glsl"])
     assert rep.ok, rep.table()
-    frag = pack / "ocean_mesh" / "geometry.frag"
+    frag = pack / _geometry(pack)["fragment"]["file"]
     text = frag.read_text()
     old = "sg_out_tangent = vec4(sg_t, sg_in_tangent.w);"
     assert old in text
