@@ -92,9 +92,9 @@ def env_with(cache: Path) -> dict:
 
 
 def pack_lines(folder: Path) -> int:
-    """Lines of the generated sources (not the manifest, not compiled SPIR-V)."""
+    """Lines of the generated sources (not the manifest, compiled SPIR-V or vertex data)."""
     return sum(p.read_text().count("\n") for p in folder.rglob("*")
-               if p.is_file() and p.name != "manifest.json" and p.suffix != ".spv")
+               if p.is_file() and p.name != "manifest.json" and p.suffix not in (".spv", ".f32"))
 
 
 def materialx_available() -> str | None:
