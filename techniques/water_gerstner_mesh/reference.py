@@ -11,7 +11,6 @@ from __future__ import annotations
 import numpy as np
 
 from shadergen.reference import normalize, reference, rgba
-from shadergen.techniques.water_gerstner.reference import gerstner
 
 
 def tangent(n: np.ndarray) -> np.ndarray:
@@ -23,6 +22,9 @@ def tangent(n: np.ndarray) -> np.ndarray:
 
 @reference("water_gerstner_mesh")
 def water_gerstner_mesh(inputs: dict, params: dict) -> dict:
+    # imported here: shadergen.reference imports every reference while water_gerstner's own
+    # module may still be importing it (a test importing that module first)
+    from shadergen.techniques.water_gerstner.reference import gerstner
     g = inputs["grid"].astype(np.float64)
     p, nrm, f = gerstner(g[..., :2], g[..., 2], params)
     n = normalize(nrm)
