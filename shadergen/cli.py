@@ -719,7 +719,7 @@ def bench_cmd(scene_file, scene, techniques_, materials, knob, backends, size, r
 
 def _bench_report(r, plots, as_json):
     from .bench import tables
-    for name, why in sorted(r.skipped.items()):
+    for name, why in sorted(r.skipped.items()) + sorted(r.not_timed.items()):
         click.echo(f"skipped: {name}: {why}", err=True)
     if not r.devices or not any(c.folded for c in r.cases):
         click.echo("error: no backend could be timed; nothing was measured", err=True)

@@ -275,3 +275,13 @@ def test_auto_on_a_parameter_that_is_no_quality_knob_is_located():
         check_source(text, "t.sg")
     d = e.value.diagnostics[0]
     assert d.code == "E-auto" and "not a quality knob" in d.message and d.span.line == 2
+
+
+def test_a_geometry_pass_is_said_not_timed_rather_than_timed_as_a_screen_pass():
+    name = _target()
+    r = bench([technique_case("water_gerstner_mesh")], size=(16, 16), target_names=[name],
+              repeat=1)
+    (why,) = r.not_timed.values()
+    assert r.cases == [] and list(r.not_timed) == ["bench.geometry (water_gerstner_mesh)"]
+    assert "geometry pass" in why
+    assert r.to_json()["not_timed"] == r.not_timed

@@ -99,11 +99,12 @@ class BenchResult:
     bandwidth: dict[str, float]                   # target -> bytes / s (copy probe)
     cases: list[CaseResult]
     skipped: dict[str, str]                       # target -> why it was not timed
+    not_timed: dict[str, str] = field(default_factory=dict)    # case name -> why not
 
     def to_json(self) -> dict:
         return {"size": list(self.size), "repeat": self.repeat, "devices": self.devices,
                 "bandwidth_gb_s": {k: v / 1e9 for k, v in self.bandwidth.items()},
-                "skipped": self.skipped,
+                "skipped": self.skipped, "not_timed": self.not_timed,
                 "cases": [c.to_json(self.bandwidth) for c in self.cases]}
 
 
@@ -171,6 +172,12 @@ def _precision_request(req, v: Variant, mode: str):
     return req
 
 
+# A geometry pass (stage "vert", docs/geometry.md) runs its vertex program over a mesh and
+# rasterizes; the runners' pass timers time one full-screen pass, so bench says it left it out.
+GEOMETRY_NOT_TIMED = ("a geometry pass (vertex program over a mesh, docs/geometry.md): the "
+                      "pass timers time full-screen passes only")
+
+
 def bench(cases: list[Case], size=(128, 128), target_names: list[str] | None = None,
           knob: str | None = None, repeat: int = 7, seed: int = 0,
           progress=None) -> BenchResult:
@@ -185,9 +192,12 @@ def bench(cases: list[Case], size=(128, 128), target_names: list[str] | None = N
             skipped[n] = str(e)
             continue
         runners[n], devices[n] = r, r.describe()
-    results = []
+    results, not_timed = [], {}
     for case in cases:
         t = case.technique
+        if t.stage == "vert":
+            not_timed[f"{case.name} ({t.name})"] = GEOMETRY_NOT_TIMED
+            continue
         if progress:
             progress(case.name)
         inputs = make_inputs(t.inputs, tuple(size), seed)
@@ -231,7 +241,7 @@ def bench(cases: list[Case], size=(128, 128), target_names: list[str] | None = N
     for n in names:
         if n in runners and not any(n in c.folded for c in results):
             skipped.setdefault(n, "emits none of these techniques")
-    return BenchResult(tuple(size), repeat, devices, bw, results, skipped)
+    return BenchResult(tuple(size), repeat, devices, bw, results, skipped, not_timed)
 
 
 def _precision_sweep(case, emitting, runners, inputs, request, repeat) -> Sweep:
