@@ -75,8 +75,11 @@ class PackEntry:
         return self.source.encode()
 
     def manifest_record(self) -> str:
-        """Its record in the manifest's "variants", as the manifest spells it."""
-        return jsonfmt.item_at(_variant_json(self), VARIANT_INDENT)
+        """Its record in the manifest's "variants", as the manifest spells it (the hash of
+        its compiled form in it: a missing tool or a rejected source as binary_spec says)."""
+        v = self.variant
+        return _built(lambda: jsonfmt.item_at(_variant_json(self), VARIANT_INDENT),
+                      f"{v.file} for target {v.target.name}", v.span)
 
     def binary_spec(self) -> bytes | Reuse:
         """What write_pack writes for its compiled form (see binary; a missing tool or a

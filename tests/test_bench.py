@@ -246,8 +246,10 @@ def test_check_plan_says_what_was_chosen_and_the_depfile_lists_the_table(
     fixed.write_text(_scene(str(choice["value"])))
     out = CliRunner().invoke(main, ["build", str(fixed), "--out", str(tmp_path / "fixed"), "-q"])
     assert out.exit_code == 0, out.output
-    for src in (tmp_path / "out/s/m").iterdir():
-        assert src.read_bytes() == (tmp_path / "fixed/s/m" / src.name).read_bytes(), src.name
+    def sources(pack):      # by program: the same names and bytes when the choice is the same
+        return {f.relative_to(pack).as_posix(): f.read_bytes() for f in pack.rglob("*")
+                if f.is_file() and f.name != "manifest.json"}
+    assert sources(tmp_path / "out/s") == sources(tmp_path / "fixed/s")
 
 
 @pytest.mark.parametrize("arg, words, at", [

@@ -209,11 +209,12 @@ def stress_technique(t: Technique, variants: dict, base: dict, count: int = 8, s
         outs = {}
         for name, runner in runners.items():
             v, src = variants[name]
+            entry = v.entry
             if label.startswith("edge") or label.startswith("declared") or label == "base":
-                src = _render_with(v, params)      # constants change: another program
+                src, entry = _render_with(v, params)   # constants change: another program
             if edit:
                 src = edit(src)
-            req = RunRequest(src, v.entry, size, inputs,
+            req = RunRequest(src, entry, size, inputs,
                              filters={n: i.filter for n, i in t.inputs.items()},
                              uniforms={uniform_name(p.name): (p.type, params[p.name])
                                        for p in v.uniforms},
@@ -299,9 +300,11 @@ def _backward_interval(t: Technique, inputs: dict, params: dict, ulp: int, base:
     return out
 
 
-def _render_with(v, params: dict) -> str:
-    """v's source with its constants at `params` (uniforms keep their names)."""
+def _render_with(v, params: dict) -> tuple[str, str]:
+    """v's source with its constants at `params` (uniforms keep their names), and its entry
+    point (named by program: other constants, another name)."""
     from ..ir import ParamValue
     from ..render import render_variant
     pv = {n: ParamValue(n, p.type, params[n], p.uniform) for n, p in v.params.items()}
-    return render_variant(replace(v, params=pv))
+    w = replace(v, params=pv)
+    return render_variant(w), w.entry

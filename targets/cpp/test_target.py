@@ -45,12 +45,16 @@ def test_two_headers_link_into_two_files_of_one_program(tmp_path):
     """Inline helpers, one prelude per translation unit: a game includes headers anywhere."""
     from shadergen.targets.cpp.compiler import compile_files
     runner = runner_for("cpp")
-    files = {f"{e.variant.material}.hpp": e.source for e in _water_entries()}
+    entries = _water_entries()
+    files = {f"{e.variant.material}.hpp": e.source for e in entries}
+    # each header's namespace is its program's entry less sg_ (named by program)
+    ocean = next("sg::" + e.variant.entry[3:] for e in entries
+                 if e.variant.material == "ocean_waves")
     both = '#include "ocean_waves.hpp"\n#include "lake_waves.hpp"\n'
     files["a.cpp"] = both + "float a() { sg::vec4 g(1.0f, 2.0f, 5.0f, 1.0f); " \
-        "return sg::ocean_waves_geometry::at(g, {1.7f}).position.z; }\n"
+        f"return {ocean}::at(g, {{1.7f}}).position.z; }}\n"
     files["b.cpp"] = both + "float a();\nint main() { sg::vec4 g(1.0f, 2.0f, 5.0f, 1.0f); " \
-        "return a() == sg::ocean_waves_geometry::at(g, {1.7f}).position.z ? 0 : 1; }\n"
+        f"return a() == {ocean}::at(g, {{1.7f}}).position.z ? 0 : 1; }}\n"
     ok, log = compile_files(runner.cmd, files, ["-std=c++17", "a.cpp", "b.cpp", "-o",
                                                 str(tmp_path / "prog")])
     assert ok, log

@@ -72,7 +72,8 @@ def test_every_spv_of_the_showcase_pack_passes_spirv_val(showcase_pack):
     variants = [v for v in m["variants"] if v["target"] == "vulkan"]
     assert variants and {v["technique"] for v in variants} >= {"skin_oily_blinn_phong"}
     spv = sorted(showcase_pack.rglob("*.spv"))     # one a program, and the vertex program's
-    assert len(spv) == len(variants) + 1 and (showcase_pack / "sg_fullscreen.spv") in spv
+    programs = {v["binary"]["file"] for v in variants}     # uses may share a program
+    assert len(spv) == len(programs) + 1 and (showcase_pack / "sg_fullscreen.spv") in spv
     assert "sg_fullscreen.spv" in m["support"] and "sg_fullscreen.vk.vert" in m["support"]
     for v in variants:
         b = v["binary"]
