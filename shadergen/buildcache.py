@@ -76,7 +76,8 @@ def generator_fingerprint() -> str:
 def variant_key(v, fingerprint: str) -> str:
     """Of a plan.Variant: everything its source depends on."""
     params = [(p.name, p.type, p.value, p.uniform) for _, p in sorted(v.params.items())]
-    ident = [v.material, v.slot, v.technique.name, v.target.name, v.stage, params]
+    ident = [v.material, v.slot, v.technique.name, v.target.name, v.stage, params,
+             v.precision]                     # the mode's defines are baked into the source
     return hashlib.sha256((fingerprint + json.dumps(ident, sort_keys=True)).encode()
                           ).hexdigest()
 

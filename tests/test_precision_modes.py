@@ -131,3 +131,15 @@ def test_validate_judges_each_mode_as_the_manifest_says(tmp_path):
     assert not by["glsl_es"].metrics["specular"].gated
     fast = validate_pack(load_pack(_build(tmp_path, "fast")), (32, 32), targets=["glsl"])
     assert not fast.cases[0].backends[0].metrics["specular"].gated
+
+
+def test_rebuilding_in_another_mode_renders_the_sources_again(tmp_path):
+    """The incremental build's variant key holds the mode: a source of a high build is not
+    reused for a fast one (buildcache.variant_key)."""
+    src = tmp_path / "oily.sg"
+    out = tmp_path / "pack"
+    for mode in ("high", "fast"):
+        src.write_text(SCENE.replace("MODE", mode))
+        r = CliRunner().invoke(main, ["build", str(src), "-o", str(out)])
+        assert r.exit_code == 0, r.output
+    assert "#define SG_FAST" in (out / "face" / "specular.cl").read_text()
