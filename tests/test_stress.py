@@ -239,3 +239,12 @@ def test_property_every_uniform_value_in_range_passes_the_stress(technique):
         r = _stress(technique, drawn)
         assert r.ok, [(f.set_label, f.check, f.why, f.case, f.error) for f in r.failures[:3]]
     check()
+
+
+def test_a_vertex_stage_technique_is_stressed_as_its_stage():
+    """Regression: a vertex-stage technique (water_gerstner_mesh, geometry passes) ran as a
+    fragment program (`gl_Position` undeclared: a compile failure per set); it runs as the
+    stage validation runs it."""
+    r = _stress("water_gerstner_mesh", {})
+    assert r.ok, [(f.set_label, f.check, f.why) for f in r.failures[:3]]
+    assert r.values > 0 and all(n == 0 for n in r.nonfinite.values())

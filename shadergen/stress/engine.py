@@ -219,7 +219,7 @@ def stress_technique(t: Technique, variants: dict, base: dict, count: int = 8, s
                                        for p in v.uniforms},
                              outputs=list(t.outputs),
                              options=precision_modes.build_options(v.target, mode),
-                             stage="comp" if v.stage == "comp" else "",
+                             stage=v.stage if v.stage in ("comp", "vert") else "",
                              defines=list(defines) +
                              ([EXACT_FILTERING] if t.filters_linearly else []))
             try:
