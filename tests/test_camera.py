@@ -131,3 +131,42 @@ def test_reconstruct_inverts_project():
 def test_degenerate_cameras_are_refused(bad):
     with pytest.raises(cm.CameraError):
         cm.Camera(eye=(0, 0, 0), **{"look_at": (0, 0, -1), **bad}).view()
+
+
+def test_a_point_lands_where_the_convention_says_on_gl():
+    """On the GL target itself: a point drawn with the projection @ view of the convention
+    (uploaded transposed, as docs/camera.md says) lands on the pixel uv = ndc / 2 + 1/2 points
+    at (row 0 = ndc y -1, the pack's pixel_origin) with window depth (z/w + 1) / 2."""
+    from shadergen.testing import require_runner
+    runner = require_runner(targets()["glsl"].runner)
+    ctx = runner.ctx
+    w, h = 48, 32
+    aspect = w / h
+    mvp = PITCHED.view_projection(aspect, cm.clip_space("glsl"))
+    right, up, fwd = PITCHED.basis()
+    eye = np.asarray(PITCHED.eye)
+    with ctx:
+        prog = ctx.program(
+            vertex_shader="#version 450\nuniform mat4 mvp; in vec3 p;\n"
+                          "void main() { gl_Position = mvp * vec4(p, 1.0); }\n",
+            fragment_shader="#version 450\nout vec4 c;\n"
+                            "void main() { c = vec4(gl_FragCoord.z, 1.0, 0.0, 1.0); }\n")
+        prog["mvp"].write(mvp.T.astype("f4").tobytes())       # column-major for GLSL
+        tex = ctx.texture((w, h), 4, dtype="f4")
+        fbo = ctx.framebuffer([tex])
+        for k, p in enumerate([eye + 6.0 * fwd + 1.1 * right + 0.7 * up,
+                               eye + 20.0 * fwd - 2.5 * right - 4.0 * up]):
+            fbo.use()
+            fbo.clear(0.0, 0.0, 0.0, 0.0)
+            vbo = ctx.buffer(np.asarray(p, "f4").tobytes())
+            ctx.vertex_array(prog, [(vbo, "3f", "p")]).render(mode=ctx.POINTS, vertices=1)
+            img = np.frombuffer(fbo.read(components=4, dtype="f4"), "f4").reshape(h, w, 4)
+            (ys, xs) = np.nonzero(img[..., 1])
+            # expected without the matrices: the basis's projection, and GL's documented
+            # depth z/w = (f + n) / (f - n) - 2 f n / ((f - n) d) at view depth d
+            uv = PITCHED.project(p, aspect)
+            assert (list(xs), list(ys)) == ([int(uv[0] * w)], [int(uv[1] * h)]), (k, uv)
+            n, f, d = PITCHED.near, PITCHED.far, float(PITCHED.depth(p))
+            z_ndc = (f + n) / (f - n) - 2.0 * f * n / ((f - n) * d)
+            # window depth (z/w + 1) / 2 (glDepthRange 0, 1), in float32: a few ULP of 1
+            assert img[ys[0], xs[0], 0] == pytest.approx(0.5 * z_ndc + 0.5, abs=1e-5)
