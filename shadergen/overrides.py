@@ -138,6 +138,13 @@ def apply_defines(scene: ir.Scene, defines, catalog: dict[str, Technique] | None
                              6 + len(d.material) + len(d.slot), len(d.param),
                              hint="parameters: " + ", ".join(t.params))
             hits = [(m, u)]
+        if "camera" in scene.settings and any(
+                d.param in cat[u.technique].camera.values() for _, u in hits):
+            # one camera for the whole scene: a per-use override would split it
+            raise _error(d.arg, f"'{d.param}' carries the camera, which scene '{scene.name}' "
+                         f"states in its `camera` setting", 4, len(d.arg.partition("=")[0]),
+                         hint="change the scene's camera (docs/dsl.md, \"The camera\")",
+                         code="E-define")
         for m, u in hits:
             u.params[d.param] = _check(d, cat[u.technique], cat)
     return dataclasses.replace(scene, materials=mats)

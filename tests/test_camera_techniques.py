@@ -160,3 +160,15 @@ def test_a_material_keeps_its_own_camera_without_a_scene_camera():
     cam = camera.Camera(eye=(1, 2, 3), look_at=(0, 0, 0), roll=0.5)
     np.testing.assert_allclose(by["cammed"]["up"].value, cam.basis()[1], rtol=1e-15)
     assert by["plain"]["eye"].value == techniques()["water_surface"].params["eye"].default
+
+
+@pytest.mark.parametrize("define", ["sea.surface.eye=(0, 3, 4)", "eye=(0, 3, 4)", "focal=2"])
+def test_a_define_cannot_split_the_scene_camera(tmp_path, define):
+    """-D of a parameter that carries the camera of a scene with a `camera` setting is a
+    located E-define (one camera per scene); elsewhere -D of it works as before."""
+    from shadergen.errors import ShadergenError
+    with pytest.raises(ShadergenError) as e:
+        api.build_scene(EXAMPLES / "camera.sg", output=tmp_path / "c", defines=[define])
+    assert "E-define" in {d.code for d in e.value.diagnostics}
+    assert "carries the camera" in str(e.value)
+    api.build_scene(EXAMPLES / "water.sg", output=tmp_path / "w", defines=[define.split(".")[-1]])
