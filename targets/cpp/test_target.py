@@ -159,7 +159,7 @@ def test_the_tangent_basis_is_the_exact_normal_s_and_the_surface_s_slope(tmp_pat
     (lake,) = [e for e in _water_entries() if e.variant.material == "lake_waves"]
     main_cpp = """#include <cstdio>
 #include "lake.hpp"
-namespace w = sg::lake_waves_geometry;
+namespace w = SG_LAKE;
 int main() {
     w::Uniforms u{1.7f};
     const float h = 1e-2f;
@@ -180,7 +180,8 @@ int main() {
     main_cpp = main_cpp.replace("sg::vec4(0, h, 0, 0)", "sg::vec4(0.0f, h, 0.0f, 0.0f)")
     exe = tmp_path / "basis"
     ok, log = compile_files(runner.cmd, {"lake.hpp": lake.source, "main.cpp": main_cpp},
-                            ["-std=c++17", "main.cpp", "-o", str(exe)])
+                            ["-std=c++17", f"-DSG_LAKE=sg::{lake.variant.entry[3:]}",  # by program
+                             "main.cpp", "-o", str(exe)])
     assert ok, log
     rows = np.loadtxt(subprocess.run([str(exe)], capture_output=True, text=True,
                                      check=True).stdout.splitlines())
