@@ -146,6 +146,13 @@ def build_frame(scene: ir.Scene) -> Frame | None:
     culled = [(p.id, "no frame output reads what it writes ("
                + ", ".join(p.writes) + ")") for p in order if p.id not in needed]
     kept = [p for p in order if p.id in needed]
+    for p in kept:       # per-vertex outputs are no images: the frame cannot chain them yet
+        if p.technique.stage == "vert":
+            raise fail(f"frame pass {p.id} is a geometry pass ({p.technique.name}: a vertex "
+                       f"program); the frame does not chain geometry passes yet", p.span,
+                       hint="validate it without --frame (shadergen validate runs its "
+                            "geometry checks), or drop the frame output reading it "
+                            "(docs/geometry.md)", code="E-frame")
     live = {r for p in kept for r in list(p.reads.values()) + list(p.writes.values())}
     return Frame(kept, {n: r for n, r in resources.items() if n in live}, list(scene.outputs),
                  culled)

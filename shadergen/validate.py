@@ -187,9 +187,13 @@ def request_for(v: Variant, source: str, inputs: dict, size: tuple[int, int],
         uniforms={uniform_name(p.name): (p.type, p.value) for p in v.uniforms},
         outputs=list(v.technique.outputs),
         options=list(v.target.options.get("build_options", [])),
-        # a compute pass is asked for as one; otherwise the runner tells from the source, so
-        # a pack file is run as what it is
-        stage=v.stage if v.stage in ("comp", "vert") else "")
+        stage=request_stage(v))
+
+
+def request_stage(v: Variant) -> str:
+    """The stage a run of v asks for: a compute pass and a vertex program as such; otherwise
+    "" (the runner tells from the source, so a pack file is run as what it is)."""
+    return v.stage if v.stage in ("comp", "vert") else ""
 
 
 def run_entry(e: PackEntry, inputs: dict, size: tuple[int, int],

@@ -137,10 +137,25 @@ class PassTimes:
     `empty` holds the same for an empty pass of the same size and outputs, whose median the
     benchmark subtracts), "timer-query" (GL TIME_ELAPSED), "profiling-events" (OpenCL event
     start/end) or "timestamps" (Vulkan vkCmdWriteTimestamp around the pass), where `empty`
-    is empty: the device clock times the shader alone."""
+    is empty: the device clock times the shader alone; "wall-vertex" (a geometry pass's
+    vertex program: each sample a whole run(), upload and read-back of the vertex buffers
+    included, `empty` empty -- an upper bound on the vertex work, docs/geometry.md)."""
     samples: list[float]
     empty: list[float]
     method: str
+
+
+def wall_vertex_times(runner, req: RunRequest, repeat: int, warmup: int) -> PassTimes:
+    """PassTimes of a vertex program: whole runs on the wall clock (see PassTimes)."""
+    import time
+    for _ in range(warmup):
+        runner.run(req)
+    samples = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        runner.run(req)
+        samples.append(time.perf_counter() - t0)
+    return PassTimes(samples, [], "wall-vertex")
 
 
 class Runner:

@@ -33,6 +33,7 @@ from ..runners import BackendUnavailable, CompileError, get_runner
 from ..runners.base import EXACT_FILTERING, RunRequest
 from .cases import Plant, param_sets, plant_inputs, plants
 from .domain import domain_of
+from ..validate import request_stage
 
 DEFAULT_SIZE = (32, 32)
 MODES = ("high", "medium", "fast")   # the scene's `precision` (docs/precision.md)
@@ -222,7 +223,7 @@ def stress_technique(t: Technique, variants: dict, base: dict, count: int = 8, s
                              options=list(v.target.options.get("build_options", [])) +
                              (list(v.target.options.get("fast_build_options", []))
                               if mode == "fast" else []),
-                             stage="comp" if v.stage == "comp" else "",
+                             stage=request_stage(v),
                              defines=list(defines) +
                              ([EXACT_FILTERING] if t.filters_linearly else []))
             try:

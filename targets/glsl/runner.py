@@ -31,7 +31,7 @@ import numpy as np
 
 from shadergen.runners.base import (PROBE_N, BackendUnavailable, CompileError, PassTimes,
                                     Runner, RunRequest, env_index, parse_device, stored,
-                                    with_defines)
+                                    wall_vertex_times, with_defines)
 
 # moderngl texture dtypes of the stored formats: RGBA8 (normalized), RGBA16F, RGBA32F
 _DTYPE = {"unorm8": "f1", "float16": "f2", "float32": "f4"}
@@ -163,6 +163,8 @@ class GLSLRunner(Runner):
                           outputs=["o"], stage="frag")
 
     def time_pass(self, req: RunRequest, repeat: int, warmup: int = 2) -> PassTimes:
+        if req.stage == "vert":
+            return wall_vertex_times(self, req, repeat, warmup)
         cpu = self.on_cpu              # before `with`: leaving a nested `with` unbinds ctx
         with self.ctx:
             return self._time_pass(req, repeat, warmup, cpu)

@@ -19,7 +19,8 @@ import time
 import numpy as np
 
 from shadergen.runners.base import (PROBE_N, BackendUnavailable, CompileError, PassTimes,
-                                    Runner, RunRequest, env_index, parse_device, stored)
+                                    Runner, RunRequest, env_index, parse_device, stored,
+                                    wall_vertex_times)
 
 # The linear-filter probe (Runner.filter_weights), as the glsl runner's.
 _PROBE = f"""__constant sampler_t s = CLK_NORMALIZED_COORDS_TRUE | CLK_ADDRESS_CLAMP_TO_EDGE |
@@ -143,6 +144,8 @@ class OpenCLRunner(Runner):
         return args, bufs
 
     def time_pass(self, req: RunRequest, repeat: int, warmup: int = 2) -> PassTimes:
+        if req.stage == "vert":
+            return wall_vertex_times(self, req, repeat, warmup)
         cl, (w, h) = self.cl, req.size
         prog = self.build(req.source, req.options + [f"-D {d}" for d in req.defines])
         args, bufs = self._args(req)

@@ -133,3 +133,19 @@ def test_a_planted_vertex_error_fails(plant, target):
     # GL's own draw of the planted program fails too (the raster check sees the vertices)
     if target != "opencl":
         assert any(r.stage == "raster" and not r.ok for r in rep.rows)
+
+
+def test_a_frame_output_of_a_geometry_pass_is_a_located_error(tmp_path):
+    """The frame does not chain geometry passes yet: saying so at the use, exit 2, instead of
+    chaining per-vertex outputs as if they were images."""
+    import subprocess
+    import sys
+    sg = tmp_path / "f.sg"
+    sg.write_text("material sea : water {\n  geometry = water_gerstner_mesh()\n}\n\n"
+                  "scene f {\n  use sea\n  targets glsl\n  resolution = (64, 64)\n"
+                  "  output n = sea.geometry.normal\n}\n")
+    r = subprocess.run([sys.executable, "-m", "shadergen", "check", str(sg), "--plan"],
+                       capture_output=True, text=True, timeout=300)
+    assert r.returncode == 2, r.stderr
+    assert f"{sg}:2:3:" in r.stderr and "does not chain geometry passes" in r.stderr
+    assert "Traceback" not in r.stderr
