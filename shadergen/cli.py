@@ -481,6 +481,7 @@ def validate(source, scene, backends, materials, techniques_, size, defines, see
         raise fail("--frame validates the whole frame: --material and --technique do not "
                    "apply", hint="drop them, or validate the passes alone without --frame",
                    code="E-select")
+    planned_targets = sorted({e.variant.target.name for e in pack.entries})
     pack.entries = select(pack.entries, materials, techniques_)
     have = sorted({e.variant.target.name for e in pack.entries})
     for b in backends:
@@ -520,7 +521,7 @@ def validate(source, scene, backends, materials, techniques_, size, defines, see
     finally:
         bar.close()
     from .geometry_validate import validate_pack_geometry
-    geometry = validate_pack_geometry(pack, only, seed)     # docs/geometry.md
+    geometry = validate_pack_geometry(pack, only, seed, planned_targets)   # docs/geometry.md
     if changed_only:              # every passing case, even in a run that fails elsewhere
         from .validcache import record_passed
         record_passed(report, keys)

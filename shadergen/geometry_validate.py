@@ -248,9 +248,11 @@ def _change_per_pixel(img: np.ndarray, vis: geometry.Visibility, tris) -> np.nda
     return out
 
 
-def validate_pack_geometry(pack, only=None, seed: int = 0) -> list[GeometryReport]:
-    """validate_geometry for every geometry pass of a pack (its vertex programs as the pack
-    holds them; the other targets' visibility forms generated), one report per pass."""
+def validate_pack_geometry(pack, only=None, seed: int = 0,
+                           planned: list[str] | None = None) -> list[GeometryReport]:
+    """validate_geometry for every geometry pass of a pack (its vertex and fragment programs
+    as the pack holds them; the visibility forms generated, also on the `planned` targets --
+    default: the pack's -- that have no vertex form), one report per pass."""
     passes: dict[tuple[str, str], list] = {}
     for e in pack.entries:
         if e.variant.stage == "vert":
@@ -259,7 +261,8 @@ def validate_pack_geometry(pack, only=None, seed: int = 0) -> list[GeometryRepor
     for (material, slot), entries in sorted(passes.items()):
         v = entries[0].variant
         names = sorted({e.variant.target.name for e in entries} |
-                       {t for t in (pack_targets(pack)) if not targets()[t].emits(v.technique.name)
+                       {t for t in (planned or pack_targets(pack))
+                        if not targets()[t].emits(v.technique.name)
                         and targets()[t].stage in ("frag", "kernel")})
         if only:
             names = [n for n in names if n in only]
