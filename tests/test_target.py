@@ -133,8 +133,9 @@ def test_every_technique_renders_for_every_target(tech):
     variants = catalog_variants(techniques()[tech])
     assert {v.target.name for v in variants} == {n for n, t in targets().items()
                                                  if t.emits(tech)}
-    assert {n for n, t in targets().items() if "techniques" not in t.options} <= \
-        {v.target.name for v in variants}
+    stage = techniques()[tech].stage       # a vertex program: where a vertex entry exists
+    assert {n for n, t in targets().items() if "techniques" not in t.options and
+            (stage != "vert" or "vert" in t.stages)} <= {v.target.name for v in variants}
     for v in variants:
         src = render_variant(v)
         assert v.entry in src or v.target.stage != "kernel"      # GLSL's entry is main()

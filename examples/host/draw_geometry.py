@@ -14,8 +14,8 @@ kernel has no rasterization), it does what an engine does with the manifest alon
 - the index buffer from the mesh `generator` as the manifest documents it (`grid`: per cell
   with corner i = y W + x the triangles (i, i+1, i+W) and (i+1, i+W+1, i+W), uint32);
 - the program: the vertex program (`file`) and the fragment program (`geometry.fragment.file`),
-  linked; uniforms set by name with the manifest's defaults; `sg_size` = (W, H) in the vertex
-  program and the target size in the fragment program; `sg_model_view_proj` = the camera's
+  linked; uniforms set by name with the manifest's defaults; `sg_grid` = (W, H) (the vertex
+  program's) and `sg_size` = the target size (the fragment program's); `sg_model_view_proj` = the camera's
   `validation_view` matrix (row-major, so uploaded transposed), drawn at its `size`;
 - the pipeline: colour targets `fragment.outputs` (RGBA32F at `location`, cleared to
   `clear`), a depth32f buffer cleared to `depth_clear`, depth test / write, cull with
@@ -89,7 +89,9 @@ def draw(ctx, pack: Path, v: dict) -> dict[str, np.ndarray]:
         if u["name"] in prog:
             val = u["default"]
             prog[u["name"]].value = tuple(val) if isinstance(val, list) else val
-    if "sg_size" in prog:        # one name, two programs: the fragment stage's is the target
+    if "sg_grid" in prog:        # the vertex program's vertex grid
+        prog["sg_grid"].value = (w, h)
+    if "sg_size" in prog:        # the fragment program's target size
         prog["sg_size"].value = size
     mvp = np.asarray(view["model_view_proj"], np.float32)
     prog[g["camera"]["uniform"]].value = tuple(mvp.T.ravel())   # column-major mat4

@@ -23,6 +23,8 @@ def complete(v, common: dict) -> dict:
         out["attributes"] = [{"name": t["name"], "location": t["index"], "type": "vec4",
                               "format": "float32x4"} for t in common["textures"]]
         out["textures"] = []                 # a vertex program samples nothing
+        out["uniforms"] = [u if u["name"] != "sg_size" else {**u, "name": "sg_grid"}
+                           for u in out["uniforms"]]          # the mesh's vertex grid
         out["uniforms"].append({"name": "sg_model_view_proj", "type": "mat4", "block": "default"})
         out["outputs"] = [{**o, "varying": f"sg_v_{o['name']}", "type": "vec4",
                            "transform_feedback": o["index"]} for o in common["outputs"]]

@@ -315,6 +315,8 @@ class GLSLRunner(Runner):
             for name, (typ, value) in req.uniforms.items():
                 if name in prog:
                     prog[name].value = tuple(value) if isinstance(value, (list, tuple)) else value
+            if "sg_grid" in prog:
+                prog["sg_grid"].value = (w, h)
             if "sg_model_view_proj" in prog and "sg_model_view_proj" not in req.uniforms:
                 prog["sg_model_view_proj"].value = tuple(np.eye(4, dtype=np.float32).ravel())
             out = ctx.buffer(reserve=n * 16 * len(req.outputs))
@@ -382,6 +384,9 @@ class GLSLRunner(Runner):
                     prog[name].value = tuple(value) if isinstance(value, (list, tuple)) else value
             if "sg_size" in prog:
                 prog["sg_size"].value = (w, h)
+            if "sg_grid" in prog:        # the vertex buffers' grid (W, H)
+                first = next(iter(attributes.values()))
+                prog["sg_grid"].value = (first.shape[1], first.shape[0])
             prog["sg_model_view_proj"].value = tuple(np.asarray(view_proj, np.float32).T.ravel())
             colors = [ctx.texture((w, h), 4, dtype="f4") for _ in outputs]
             depth = ctx.depth_texture((w, h))

@@ -25,7 +25,8 @@ LINEAGE = [n for n, t in sorted(targets().items())
 def test_the_glsl_target_has_a_fragment_and_a_compute_entry():
     t = targets()["glsl"]
     assert t.inherit is None and t.lineage == (t.folder,)
-    assert t.stages == ["frag", "comp"] and t.stage_for("comp") == "comp"
+    # raster, vert: a geometry pass's fragment and vertex programs (docs/geometry.md)
+    assert t.stages == ["frag", "comp", "raster", "vert"] and t.stage_for("comp") == "comp"
     assert t.options["precision_spec"] == "glsl" and t.runner == "glsl"
     assert "local_size_x" in render_source(t, "", "e", stage="comp")
     assert render_source(t, "", "e").startswith("#version 450 core\n")

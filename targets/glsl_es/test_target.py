@@ -17,7 +17,7 @@ from shadergen.testing import EXAMPLES, planted_strict_failure, runner_for, stri
 def test_glsl_es_derives_from_glsl_and_holds_only_its_differences():
     es, gl = targets()["glsl_es"], targets()["glsl"]
     assert es.inherit == "glsl" and es.lineage == (es.folder, gl.folder)
-    assert es.stages == gl.stages == ["frag", "comp"] and es.stage_for("comp") == "comp"
+    assert es.stages == gl.stages == ["frag", "comp", "raster", "vert"] and es.stage_for("comp") == "comp"
     assert es.types == gl.types and es.options["glslang"] == gl.options["glslang"]
     assert es.options["precision_spec"] == "glsl"          # GLSL ES 3.10 s4.5.1 highp
     assert es.options["reserved"] == gl.options["reserved"]

@@ -21,7 +21,7 @@ from shadergen.testing import planted_strict_failure, runner_for, strict_or_skip
 
 def test_the_opencl_target_has_one_kernel_stage():
     t = targets()["opencl"]
-    assert t.inherit is None and t.stages == ["kernel"]
+    assert t.inherit is None and t.stages == ["kernel", "vert"]
     assert t.stage_for("comp") == "kernel"
     with pytest.raises(KeyError):
         t.entry_path_for("comp")
