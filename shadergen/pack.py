@@ -76,6 +76,8 @@ class PackEntry:
 
     def manifest_record(self) -> str:
         """Its record in the manifest's "variants", as the manifest spells it."""
+        if binaries.declared(self.variant.target):
+            self.binary_spec()     # its hash needs the compile: a missing tool is located
         return jsonfmt.item_at(_variant_json(self), VARIANT_INDENT)
 
     def binary_spec(self) -> bytes | Reuse:
