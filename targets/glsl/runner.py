@@ -31,7 +31,7 @@ import numpy as np
 
 from shadergen.runners.base import (PROBE_N, BackendUnavailable, CompileError, PassTimes,
                                     Runner, RunRequest, env_index, parse_device, stored,
-                                    with_defines)
+                                    wall_vertex_times, with_defines)
 
 # moderngl texture dtypes of the stored formats: RGBA8 (normalized), RGBA16F, RGBA32F
 _DTYPE = {"unorm8": "f1", "float16": "f2", "float32": "f4"}
@@ -163,6 +163,8 @@ class GLSLRunner(Runner):
                           outputs=["o"], stage="frag")
 
     def time_pass(self, req: RunRequest, repeat: int, warmup: int = 2) -> PassTimes:
+        if req.stage == "vert":
+            return wall_vertex_times(self, req, repeat, warmup)
         cpu = self.on_cpu              # before `with`: leaving a nested `with` unbinds ctx
         with self.ctx:
             return self._time_pass(req, repeat, warmup, cpu)
@@ -313,6 +315,8 @@ class GLSLRunner(Runner):
             for name, (typ, value) in req.uniforms.items():
                 if name in prog:
                     prog[name].value = tuple(value) if isinstance(value, (list, tuple)) else value
+            if "sg_grid" in prog:
+                prog["sg_grid"].value = (w, h)
             if "sg_model_view_proj" in prog and "sg_model_view_proj" not in req.uniforms:
                 prog["sg_model_view_proj"].value = tuple(np.eye(4, dtype=np.float32).ravel())
             out = ctx.buffer(reserve=n * 16 * len(req.outputs))
@@ -380,6 +384,9 @@ class GLSLRunner(Runner):
                     prog[name].value = tuple(value) if isinstance(value, (list, tuple)) else value
             if "sg_size" in prog:
                 prog["sg_size"].value = (w, h)
+            if "sg_grid" in prog:        # the vertex buffers' grid (W, H)
+                first = next(iter(attributes.values()))
+                prog["sg_grid"].value = (first.shape[1], first.shape[0])
             prog["sg_model_view_proj"].value = tuple(np.asarray(view_proj, np.float32).T.ravel())
             colors = [ctx.texture((w, h), 4, dtype="f4") for _ in outputs]
             depth = ctx.depth_texture((w, h))
