@@ -44,9 +44,10 @@ def test_compute_pass_validates_and_matches_the_fragment_pass(technique, target)
     # the entry says it is a compute pass (a target shipping compiled modules compiles it
     # for the variant's stage)
     vc = dataclasses.replace(v, technique=dataclasses.replace(v.technique, stage="comp"))
-    comp = validate_pack(Pack("compute", SIZE, [PackEntry(vc, src)]), SIZE)
+    size = tuple(max(a, b) for a, b in zip(SIZE, v.technique.min_size))   # the FFT field
+    comp = validate_pack(Pack("compute", size, [PackEntry(vc, src)]), size)
     assert comp.ok, comp.failures
-    frag = validate_pack(Pack("fragment", SIZE, [PackEntry(v, render_variant(v))]), SIZE)
+    frag = validate_pack(Pack("fragment", size, [PackEntry(v, render_variant(v))]), size)
     a, b = comp.cases[0].backends[0], frag.cases[0].backends[0]
     for o in v.technique.outputs.values():
         m = compare_pair(a.outputs[o.name], b.outputs[o.name], v.technique.tolerance.cross,

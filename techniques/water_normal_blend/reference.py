@@ -23,6 +23,7 @@ def water_normal_blend(inputs: dict, params: dict) -> dict:
         tex = inputs["detail_a" if k % 2 == 0 else "detail_b"]
         d = sample_wrapped(tex, (xz - shift) / params["tile"][k])[..., :3] * 2.0 - 1.0
         d[..., :2] *= params["strength"][k]
+        d[..., 2] = np.maximum(d[..., 2], 0.0)             # a map never points inward
         d = normalize(d)
         r = d if r is None else rotate_z_to(r, d)
     n = to_vertex_basis(r, normalize(nv[..., :3]))
