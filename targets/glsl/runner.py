@@ -14,6 +14,8 @@ row), uploaded and read back unflipped.
 
 - Fragment pass (``stage = "frag"``): a full-screen triangle; output i is colour attachment
   ``layout(location = i)``, cleared to 0 (so a discarded pixel reads 0).
+- Vertex program (``stage = "vert"``, a geometry pass's): run once per vertex over the
+  input arrays as vertex buffers, outputs captured by transform feedback (``_vertex``).
 - Compute pass (``stage = "comp"``, or a source declaring ``layout(local_size_x = ...) in;``):
   output ``<o>`` is the image uniform ``sg_img_<o>`` (``layout(rgba32f) writeonly image2D``),
   cleared to 0; the runner dispatches ceil(size / local_size) groups, the shader guards
@@ -258,6 +260,8 @@ class GLSLRunner(Runner):
             return self._run(req)
 
     def _run(self, req: RunRequest) -> dict[str, np.ndarray]:
+        if req.stage == "vert":
+            return self._vertex(req)
         local = compute_local_size(req.source)
         if req.stage in ("comp", "compute") and local is None:
             raise CompileError("compute stage requested but the source declares no "
@@ -271,6 +275,142 @@ class GLSLRunner(Runner):
         finally:
             for t in textures:
                 t.release()
+
+    def _vertex_program(self, source: str, varyings: tuple[str, ...]):
+        """A vertex program whose varyings transform feedback captures (no fragment
+        stage: desktop GL links a program without one; the rasterizer is discarded)."""
+        key = (source, varyings)
+        prog = self._programs.get(key)
+        if prog is None:
+            try:
+                prog = self.ctx.program(vertex_shader=source, varyings=list(varyings))
+            except Exception as e:
+                raise CompileError(str(e))
+            self._programs[key] = prog
+        return prog
+
+    def _vertex(self, req: RunRequest) -> dict[str, np.ndarray]:
+        """A geometry pass's vertex program per vertex (docs/geometry.md): input i of
+        `textures` is vertex attribute i (vec4), one vertex per element of its (H, W, 4)
+        array in row order; every output is captured by transform feedback (interleaved,
+        declared order) and returned in the same (H, W, 4) shape. sg_model_view_proj is identity
+        unless given as a uniform: only the captured varyings are compared here."""
+        import moderngl
+        ctx, (w, h) = self.ctx, req.size
+        prog = self._vertex_program(with_defines(req.source, req.defines),
+                                    tuple(f"sg_v_{o}" for o in req.outputs))
+        n = w * h
+        buffers, layout = [], []
+        try:
+            for name, arr in req.textures.items():
+                if arr.shape[:2] != (h, w):
+                    raise CompileError(f"vertex buffer {name!r} holds {arr.shape[1]}x"
+                                       f"{arr.shape[0]} vertices, expected {w}x{h}")
+                if name in prog:                  # an attribute the compiler kept
+                    buf = ctx.buffer(np.ascontiguousarray(arr, np.float32).tobytes())
+                    buffers.append(buf)
+                    layout.append((buf, "4f", name))
+            for name, (typ, value) in req.uniforms.items():
+                if name in prog:
+                    prog[name].value = tuple(value) if isinstance(value, (list, tuple)) else value
+            if "sg_model_view_proj" in prog and "sg_model_view_proj" not in req.uniforms:
+                prog["sg_model_view_proj"].value = tuple(np.eye(4, dtype=np.float32).ravel())
+            out = ctx.buffer(reserve=n * 16 * len(req.outputs))
+            buffers.append(out)
+            # a draw needs a complete framebuffer even with the rasterizer discarded (a
+            # headless context has none: GL_INVALID_FRAMEBUFFER_OPERATION, nothing captured)
+            fbo = ctx.simple_framebuffer((1, 1))
+            buffers.append(fbo)
+            fbo.use()
+            vao = ctx.vertex_array(prog, layout)
+            try:
+                vao.transform(out, mode=moderngl.POINTS, vertices=n)
+            finally:
+                vao.release()
+            data = np.frombuffer(out.read(), np.float32).reshape(h, w, len(req.outputs), 4)
+            return {o: data[:, :, i].copy() for i, o in enumerate(req.outputs)}
+        finally:
+            for b in buffers:
+                b.release()
+
+    def subpixel_bits(self) -> int:
+        """GL_SUBPIXEL_BITS: the window-coordinate precision vertices are snapped to."""
+        with self.ctx:
+            return int(self.ctx.info["GL_SUBPIXEL_BITS"])
+
+    def draw_mesh(self, vertex_source: str, fragment_source: str,
+                  attributes: dict[str, np.ndarray], indices: np.ndarray,
+                  uniforms: dict[str, tuple[str, object]], view_proj: np.ndarray,
+                  outputs: list[str], size: tuple[int, int],
+                  pipeline: dict) -> dict[str, np.ndarray]:
+        """A geometry pass as a host draws it (docs/geometry.md): the mesh's vertex buffers
+        (attribute i = input i, vec4) and triangle indices through the vertex and fragment
+        programs, GL rasterizing, into RGBA32F colour targets cleared to 0 and a 32-bit
+        float depth buffer cleared to 1, with the pass's pipeline state (depth test "less"
+        or none, depth write, cull none/back/front with counter-clockwise front faces).
+        sg_model_view_proj is `view_proj` (row-major numpy, clip = M @ p)."""
+        with self.ctx:
+            return self._draw_mesh(vertex_source, fragment_source, attributes, indices,
+                                   uniforms, view_proj, outputs, size, pipeline)
+
+    def _draw_mesh(self, vertex_source, fragment_source, attributes, indices, uniforms,
+                   view_proj, outputs, size, pipeline):
+        import moderngl
+        ctx, (w, h) = self.ctx, size
+        key = (vertex_source, fragment_source)
+        prog = self._programs.get(key)
+        if prog is None:
+            try:
+                prog = ctx.program(vertex_shader=vertex_source, fragment_shader=fragment_source)
+            except Exception as e:
+                raise CompileError(str(e))
+            self._programs[key] = prog
+        made = []
+        try:
+            layout = []
+            for name, arr in attributes.items():
+                if name in prog:
+                    buf = ctx.buffer(np.ascontiguousarray(arr, np.float32).tobytes())
+                    made.append(buf)
+                    layout.append((buf, "4f", name))
+            ibo = ctx.buffer(np.ascontiguousarray(indices, np.uint32).tobytes())
+            made.append(ibo)
+            for name, (typ, value) in uniforms.items():
+                if name in prog:
+                    prog[name].value = tuple(value) if isinstance(value, (list, tuple)) else value
+            if "sg_size" in prog:
+                prog["sg_size"].value = (w, h)
+            prog["sg_model_view_proj"].value = tuple(np.asarray(view_proj, np.float32).T.ravel())
+            colors = [ctx.texture((w, h), 4, dtype="f4") for _ in outputs]
+            depth = ctx.depth_texture((w, h))
+            made += colors + [depth]
+            fbo = ctx.framebuffer(color_attachments=colors, depth_attachment=depth)
+            made.append(fbo)
+            fbo.use()
+            ctx.viewport = (0, 0, w, h)
+            fbo.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
+            flags = 0
+            if pipeline.get("depth_test", "none") != "none":
+                flags |= moderngl.DEPTH_TEST
+                ctx.depth_func = {"less": "<", "less_equal": "<="}[pipeline["depth_test"]]
+            cull = pipeline.get("cull", "none")
+            if cull != "none":
+                flags |= moderngl.CULL_FACE
+                ctx.front_face = "ccw"
+                ctx.cull_face = cull
+            ctx.enable_only(flags)
+            fbo.depth_mask = bool(pipeline.get("depth_write", True))
+            vao = ctx.vertex_array(prog, layout, index_buffer=ibo, index_element_size=4)
+            made.append(vao)
+            vao.render(moderngl.TRIANGLES, vertices=int(np.size(indices)))
+            out = {name: np.frombuffer(fbo.read(components=4, dtype="f4", attachment=i),
+                                       np.float32).reshape(h, w, 4).copy()
+                   for i, name in enumerate(outputs)}
+            ctx.enable_only(0)
+            return out
+        finally:
+            for x in made:
+                x.release()
 
     def _fragment(self, prog, req: RunRequest) -> dict[str, np.ndarray]:
         import moderngl
