@@ -73,6 +73,9 @@ class Input:
     doc: str = ""
     # a repeated pass's later instances read this kind instead ({prev}: the instance before)
     repeat_kind: str = ""
+    # read by texture_size(), so a frame may bind it at any size: a fixed-size resource
+    # (a pass with `frame_size`), whatever `scale` says for validating the pass alone
+    any_size: bool = False
 
     def kind_for(self, n: int) -> str:
         """The kind instance `n` (1-based) of its technique reads (shadergen/frame.py)."""
@@ -163,6 +166,9 @@ class Technique:
     min_size: tuple[int, int] = (1, 1)   # smallest output (w, h) its neighbourhoods make sense at
     repeat: int = 1              # instances a frame runs, each reading the one before (pyramid)
     repeat_scale: float = 1.0    # instance n runs at repeat_scale ** n of the frame's size
+    # (w, h) its passes run at in a frame whatever the frame's resolution (the 256x256
+    # Navier-Stokes grid); None: a scale of the frame (shadergen/frame.py)
+    frame_size: tuple[int, int] | None = None
     # camera quantity -> the parameter carrying it ([camera]; shadergen/camera.py)
     camera: dict = field(default_factory=dict)
     folder: Path = field(default=Path("."), compare=False)
@@ -235,6 +241,7 @@ def _load(folder: Path) -> Technique:
                  for n, q in data.get("quality", {}).items()},
         min_size=tuple(data.get("min_size", (1, 1))), repeat=data.get("repeat", 1),
         repeat_scale=data.get("repeat_scale", 1.0),
+        frame_size=tuple(data["frame_size"]) if "frame_size" in data else None,
         camera=dict(data.get("camera", {})), folder=folder)
 
 

@@ -10,7 +10,11 @@ that reads the kind. Each resource has a format (the producer's output format, o
 readers'), a scale relative to the frame's resolution (instance n of a repeated pass runs
 at `repeat_scale ** n` of the frame's size; any other pass at the size its readers read its
 outputs at, or the frame's size when nothing reads them), a clear value (0) and is sampled
-with each reader's filter. An external resource is one per kind and size (`kind@0.5`).
+with each reader's filter. An external resource is one per kind and size (`kind@0.5`). A
+technique declaring `frame_size = [w, h]` runs at that size whatever the frame's resolution
+(the Navier-Stokes grid), and so do its outputs and the externals it reads (`kind@256x256`);
+only an input declared `any_size` (read through texture_size) may read such a resource from
+a pass of another size.
 
 Passes are ordered from their reads (a cycle is an error) and passes whose outputs no frame
 output needs are culled, with the reason kept for `check --plan`. A read whose format or
@@ -37,11 +41,12 @@ class Resource:
     scale: float               # of the frame's resolution (0.5: half as wide and high)
     producer: str | None = None   # the pass writing it; None: external (the engine's)
     kind: str = ""             # the input kind it is (an external's generator)
+    size: tuple[int, int] | None = None   # fixed (w, h) whatever the frame's size (scale 1)
 
     def to_json(self) -> dict:
         return {"name": self.name, "format": self.format, "scale": self.scale,
                 "producer": self.producer, "kind": self.kind, "clear": CLEAR,
-                "external": self.producer is None}
+                "external": self.producer is None} | _fixed(self.size)
 
 
 @dataclass
@@ -55,11 +60,19 @@ class Pass:
     reads: dict[str, str] = field(default_factory=dict)    # input -> resource
     writes: dict[str, str] = field(default_factory=dict)   # output -> resource
     span: Span | None = None
+    size: tuple[int, int] | None = None   # its technique's frame_size (then scale is 1)
 
     def to_json(self) -> dict:
         return {"id": self.id, "material": self.material, "slot": self.slot,
                 "technique": self.technique.name, "instance": self.instance,
-                "scale": self.scale, "reads": self.reads, "writes": self.writes}
+                "scale": self.scale, "reads": self.reads,
+                "writes": self.writes} | _fixed(self.size)
+
+
+def _fixed(size) -> dict:
+    """The manifest's `size` of a fixed-size pass or resource (absent for the others, whose
+    size is their scale of the frame's)."""
+    return {} if size is None else {"size": list(size)}
 
 
 @dataclass
@@ -75,6 +88,8 @@ class Frame:
         size is exactly its scale of them (the pyramid's 1/8 level: 8)."""
         m = 1
         for r in self.resources.values():
+            if r.size is not None:           # fixed: no fraction of the frame's size
+                continue
             m = math.lcm(m, Fraction(r.scale).limit_denominator(1 << 16).denominator)
         return m
 
@@ -94,7 +109,8 @@ def _instances(scene: ir.Scene) -> list[Pass]:
     for mat, slot, t, span in uses:
         for n in range(1, t.repeat + 1):
             pid = f"{mat}.{slot}" + (f"[{n}]" if t.repeat > 1 else "")
-            out.append(Pass(pid, mat, slot, t, n, t.repeat_scale ** n, span=span))
+            out.append(Pass(pid, mat, slot, t, n, 1.0 if t.frame_size else t.repeat_scale ** n,
+                            span=span, size=t.frame_size))
     return out
 
 
@@ -122,22 +138,25 @@ def build_frame(scene: ir.Scene) -> Frame | None:
                 readers.setdefault(_writer(src), []).append((q, i))
     order = _order(passes, wiring)
     for p in reversed(order):            # readers first: a pass runs at the size they read
-        if p.technique.repeat == 1:      # it at (when they agree; else _check_read says so)
+        if p.technique.repeat == 1 and p.size is None:   # it at (when they agree; else
+            # _check_read says so)
             wants = {q.scale * i.scale for q, i in readers.get(p.id, [])}
             if len(wants) == 1:
                 p.scale = wants.pop()
     for p in order:                      # producers first: their scales are known
         for i, kind, src in wiring[p.id]:
             want = p.scale * i.scale
+            fixed = None if p.size is None else tuple(max(1, round(d * i.scale)) for d in p.size)
             # the engine provides each kind once per size it is read at
-            name = kind if want == 1 else f"{kind}@{want:g}"
+            name = (f"{kind}@{fixed[0]}x{fixed[1]}" if fixed else
+                    kind if want == 1 else f"{kind}@{want:g}")
             r = resources[src] if src else resources.setdefault(
-                name, Resource(name, i.format, want, None, kind))
+                name, Resource(name, i.format, 1.0 if fixed else want, None, kind, fixed))
             _check_read(p, i, r, want)
             p.reads[i.name] = r.name
         for o in p.technique.outputs.values():
             resources[p.writes[o.name]] = Resource(p.writes[o.name], o.format, p.scale, p.id,
-                                                   o.provides_for(p.instance))
+                                                   o.provides_for(p.instance), p.size)
     for fo in scene.outputs:
         if fo.resource not in resources:     # the checker checked material, slot, output
             raise fail(f"frame output '{fo.name}' reads {fo.resource}, which no pass writes",
@@ -176,6 +195,16 @@ def _check_read(p: Pass, i, r: Resource, want: float) -> None:
                    f"{i.format}", p.span, code="E-frame",
                    hint="the writer's [outputs] format and the reader's [inputs] format "
                         "must agree (technique.toml)")
+    if r.size is not None or p.size is not None:
+        fixed = None if p.size is None else tuple(max(1, round(d * i.scale)) for d in p.size)
+        if r.size != fixed and not (r.size is not None and i.any_size):
+            have = f"{r.size[0]}x{r.size[1]}" if r.size else f"scale {r.scale:g} of the frame"
+            raise fail(f"{what} ({have}), but {p.technique.name} reads it at "
+                       + (f"{fixed[0]}x{fixed[1]}" if fixed else f"scale {want:g}"),
+                       p.span, code="E-frame",
+                       hint="a fixed-size resource (frame_size) is read by passes of its size, "
+                            "or by an input declared any_size (technique.toml)")
+        return
     if abs(r.scale - want) > 1e-12:
         raise fail(f"{what} at scale {r.scale:g} of the frame, but {p.technique.name} runs "
                    f"at {p.scale:g} and reads it at {want:g}", p.span, code="E-frame",

@@ -42,11 +42,24 @@ def scaled(size: tuple[int, int], scale: float) -> tuple[int, int]:
     return max(1, round(size[0] * scale)), max(1, round(size[1] * scale))
 
 
+def sized(entry: dict, size: tuple[int, int]) -> tuple[int, int]:
+    """A pass's or resource's (width, height): its fixed `size` (frame_size), else its scale
+    of the frame's size."""
+    return tuple(entry["size"]) if "size" in entry else scaled(size, entry["scale"])
+
+
 def external_inputs(frame: dict, size: tuple[int, int], seed: int = 0) -> dict[str, np.ndarray]:
-    """Each external resource, generated as validation generates an input of its kind."""
+    """Each external resource, generated as validation generates an input of its kind (a
+    fixed-size one at its own size)."""
+    ext = [r for r in frame["resources"] if r["external"]]
     specs = {r["name"]: Input(r["name"], r["kind"], format=r["format"], scale=r["scale"])
-             for r in frame["resources"] if r["external"]}
-    return make_inputs(specs, size, seed)
+             for r in ext if "size" not in r}
+    out = make_inputs(specs, size, seed)
+    for r in ext:
+        if "size" in r:
+            out |= make_inputs({r["name"]: Input(r["name"], r["kind"], format=r["format"])},
+                               tuple(r["size"]), seed)
+    return out
 
 
 @dataclass
@@ -136,7 +149,7 @@ def run_chain(frame: dict, entries: dict, target: str | None, externals: dict,
         entry = any_target[key] if target is None else entries[key + (target,)]
         source = feed if feed is not None else stored
         inputs = {i: source[r] for i, r in p["reads"].items()}
-        psize = scaled(size, p["scale"])
+        psize = sized(p, size)
         out = (_run_reference(entry, inputs) if target is None
                else _run_backend(runner, entry, inputs, psize))
         for o, r in p["writes"].items():

@@ -10,8 +10,10 @@ Imports numpy, moderngl (GL targets), pyopencl (opencl) and the standard library
 of shadergen: it is what an engine integrating a pack has to do, written out.
 
 The frame (manifest `frame`): the passes run in the manifest's order, each at frame size x
-its `scale` (max(1, round(w * scale)), as shadergen rounds). Every resource is sized the same
-way from its own `scale` and fed to the passes that read it (`reads`: input -> resource).
+its `scale` (max(1, round(w * scale)), as shadergen rounds), or at its `size` [w, h] where
+the manifest gives one (a fixed-size pass: the Navier-Stokes grid). Every resource is sized
+the same way from its own `scale` or `size` and fed to the passes that read it (`reads`:
+input -> resource).
 
 Storage. Each pass writes float32 (GL: RGBA32F colour attachments read back; OpenCL: the
 interface's float4 buffers). The host then quantizes the values to the resource's declared
@@ -106,6 +108,18 @@ def scaled(size, scale: float) -> tuple[int, int]:
     return max(1, round(size[0] * scale)), max(1, round(size[1] * scale))
 
 
+def sized(entry: dict, what: str, size) -> tuple[int, int]:
+    """A pass's or resource's size: its fixed `size` [w, h] where the manifest gives one (a
+    technique's frame_size: the Navier-Stokes grid), else its `scale` of the frame's."""
+    if "size" not in entry:
+        return scaled(size, field(entry, "scale", what, (int, float)))
+    fixed = entry["size"]
+    if (not isinstance(fixed, list) or len(fixed) != 2
+            or not all(isinstance(d, int) and d >= 1 for d in fixed)):
+        raise HostError(f"manifest: {what}: 'size' is not [width, height] (positive integers)")
+    return fixed[0], fixed[1]
+
+
 def field(obj, key, what: str, kind=None):
     """obj[key], or a HostError naming what is missing (a malformed pack is a message)."""
     if not isinstance(obj, dict) or key not in obj:
@@ -146,7 +160,7 @@ def plan(m: dict, pack: Path, target: str, size) -> tuple[list[dict], dict]:
     for name, r in resources.items():
         if field(r, "format", f"resource {name}", str) not in FORMATS:
             raise HostError(f"manifest: resource {name}: unknown format {r['format']!r}")
-        r["size"] = scaled(size, field(r, "scale", f"resource {name}", (int, float)))
+        r["size"] = sized(r, f"resource {name}", size)
     variants = {(v.get("target"), v.get("file")): v
                 for v in field(m, "variants", "manifest", list) if isinstance(v, dict)}
     jobs, ready = [], {n for n, r in resources.items() if r.get("external")}
@@ -161,7 +175,7 @@ def plan(m: dict, pack: Path, target: str, size) -> tuple[list[dict], dict]:
             raise HostError(f"pass {pid}: no {target} variant for {programs[target]}")
         job = {"id": pid, "file": programs[target], "variant": v,
                "interface": field(v, "interface", programs[target], dict),
-               "size": scaled(size, field(p, "scale", f"pass {pid}", (int, float))),
+               "size": sized(p, f"pass {pid}", size),
                "reads": field(p, "reads", f"pass {pid}", dict),
                "writes": field(p, "writes", f"pass {pid}", dict)}
         check_wiring(job, resources, target)

@@ -115,3 +115,64 @@ def test_the_chain_matches_the_chained_reference(backend):
     assert np.abs(vel - rvel).max() <= 2e-5 + (N + 2) * 2e-6
     assert np.all(vel[..., 3] == N)
     assert np.abs(vel[..., :2] - states[0][..., :2]).max() > 1e-2     # it does project
+
+
+GRID_FRAME = """\
+material splash : water {
+  ns_advect = water_ns_advect()
+  ns_jacobi = water_ns_jacobi()
+  ns_project = water_ns_project()
+  ns_normal = water_ns_normal()
+}
+scene grid {
+  use splash
+  targets glsl
+  resolution = (96, 64)
+  output normals = splash.ns_normal.normal
+}
+"""
+
+
+def _grid_frame(tmp_path):
+    from shadergen.dsl.checker import check_file
+    from shadergen.frame import build_frame
+    f = tmp_path / "grid.sg"
+    f.write_text(GRID_FRAME)
+    return build_frame(check_file(str(f)).scenes[0])
+
+
+def test_the_grid_runs_at_256x256_whatever_the_frame_size(tmp_path):
+    """The talk's 256x256 (slide 84): the grid's passes, their outputs and the externals they
+    read (last step's field, the splash list) are 256x256 in a 96x64 frame; the splash
+    normals run at the frame's size and read the grid through texture_size (any_size)."""
+    frame = _grid_frame(tmp_path)
+    passes = {p.id: p for p in frame.passes}
+    grid = [p for p in frame.passes if p.technique.name != "water_ns_normal"]
+    assert len(grid) == N + 2
+    for p in grid:
+        assert p.size == (256, 256) and p.to_json()["size"] == [256, 256]
+        for r in list(p.reads.values()) + list(p.writes.values()):
+            assert frame.resources[r].size == (256, 256), r
+    assert passes["splash.ns_advect"].reads == {"prev": "water_ns_prev@256x256",
+                                                "splats": "water_ns_splats@256x256"}
+    normal = passes["splash.ns_normal"]
+    assert normal.size is None and normal.scale == 1.0
+    assert frame.resources[normal.reads["velocity"]].size == (256, 256)
+    assert frame.size_multiple == 1            # fixed sizes are no fraction of the frame's
+
+
+def test_a_reader_not_declared_any_size_is_a_located_error(tmp_path, monkeypatch):
+    import dataclasses
+
+    from shadergen import frame as frame_mod
+    from shadergen.errors import ShadergenError
+    cat = dict(techniques())
+    t = cat["water_ns_normal"]
+    cat["water_ns_normal"] = dataclasses.replace(t, inputs=t.inputs | {
+        "velocity": dataclasses.replace(t.inputs["velocity"], any_size=False)})
+    monkeypatch.setattr(frame_mod, "techniques", lambda: cat)
+    with pytest.raises(ShadergenError) as e:
+        _grid_frame(tmp_path)
+    d = e.value.diagnostics[0]
+    assert d.code == "E-frame" and d.span is not None and d.span.line == 5   # the ns_normal use
+    assert "256x256" in d.message and "any_size" in d.hint
