@@ -13,8 +13,9 @@ outputs at, or the frame's size when nothing reads them), a clear value (0) and 
 with each reader's filter. An external resource is one per kind and size (`kind@0.5`). A
 technique declaring `frame_size = [w, h]` runs at that size whatever the frame's resolution
 (the Navier-Stokes grid), and so do its outputs and the externals it reads (`kind@256x256`);
-only an input declared `any_size` (read through texture_size) may read such a resource from
-a pass of another size.
+a pass reading such a resource through an input not declared `any_size` runs at its size
+too; only an input declared `any_size` (read through texture_size or normalized uv) may read
+it from a pass of another size.
 
 Passes are ordered from their reads (a cycle is an error) and passes whose outputs no frame
 output needs are culled, with the reason kept for `check --plan`. A read whose format or
@@ -144,6 +145,14 @@ def build_frame(scene: ir.Scene) -> Frame | None:
             if len(wants) == 1:
                 p.scale = wants.pop()
     for p in order:                      # producers first: their scales are known
+        if p.size is None and p.technique.repeat == 1:
+            # a pass reading a fixed-size resource texel for texel runs at its size (the
+            # RGBM8 encode of the 512x512 reflection)
+            fixed = {tuple(max(1, round(d / i.scale)) for d in resources[src].size)
+                     for i, _, src in wiring[p.id]
+                     if src and resources[src].size is not None and not i.any_size}
+            if len(fixed) == 1:
+                p.size, p.scale = fixed.pop(), 1.0
         for i, kind, src in wiring[p.id]:
             want = p.scale * i.scale
             fixed = None if p.size is None else tuple(max(1, round(d * i.scale)) for d in p.size)

@@ -1,7 +1,7 @@
 """water_reflection_blur (seed slide 86): behaviour that can fail -- the blur is stronger
 horizontally (an impulse spreads by the declared sigmas, x wider than y) and keeps a flat
 buffer flat, on every backend; in the frame, the RGBM8 encode reads the blurred buffer, not
-the engine's render. Validation on the default inputs is tests/test_catalogue.py's."""
+the engine's render, all at the talk's 512x512. Validation on the default inputs is tests/test_catalogue.py's."""
 from __future__ import annotations
 
 import numpy as np
@@ -54,3 +54,10 @@ def test_in_the_frame_the_encode_reads_the_blurred_buffer():
         assert frame.resources[blur.reads["hdr"]].producer is None      # the engine's render
         assert passes[f"{mat}.reflection_encode"].reads["hdr"] == blur.writes["hdr"]
     assert passes["sea.surface"].reads["reflection"] == passes["sea.reflection_encode"].writes["rgbm"]
+    # the talk's 512x512 whatever the frame's 128x128: the blur (frame_size), the render it
+    # reads, and the encode reading it texel for texel; the surface samples it by uv
+    for pid in ("sea.reflection_blur", "sea.reflection_encode"):
+        assert passes[pid].size == (512, 512)
+        for r in list(passes[pid].reads.values()) + list(passes[pid].writes.values()):
+            assert frame.resources[r].size == (512, 512), r
+    assert passes["sea.surface"].size is None
