@@ -165,7 +165,8 @@ def format_text(info: dict) -> str:
                       e["to"], f"({e['to_technique']})") for e in info["graph"]], "  ")
     if info["frame"]:
         lines += ["", "frame (passes in execution order; input <- resource)"]
-        lines += _table([(p["id"], f"({p['technique']})", f"x{p['scale']:g}",
+        lines += _table([(p["id"], f"({p['technique']})",
+                          "{}x{}".format(*p["size"]) if "size" in p else f"x{p['scale']:g}",
                           ", ".join(f"{i} <- {r}" for i, r in p["reads"].items()))
                          for p in info["frame"]["passes"]], "  ")
         lines += ["  outputs: " + ", ".join(f"{o['name']} = {o['resource']}"
