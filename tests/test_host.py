@@ -274,14 +274,18 @@ def test_malformed_packs_are_messages(work):
 @pytest.mark.parametrize("target", TARGETS)
 def test_host_at_1280x720(work, target, tmp_path):
     """The full-size frame on each available target (the hardware filter form an engine
-    ships): every output written, finite, at 1280x720; the time is printed."""
+    ships): every output written, finite, at 1280x720 (a fixed-size resource at its own
+    size: the 512x512 reflection); the time is printed."""
     runner_or_skip(load_pack(work["pack"]), target)
     r = host(work, work["pack"], tmp_path, "--target", target, "--raw",
              "--sheet", str(tmp_path / "sheet.png"), size=(1280, 720))
     assert r.returncode == 0, r.stderr
     print(r.stdout)
     assert re.search(r"render: [\d.]+ ms per frame", r.stdout)
-    for name in outputs(work["pack"]):
+    m = json.loads((work["pack"] / "manifest.json").read_text())
+    fixed = {r["name"]: r["size"] for r in m["frame"]["resources"] if "size" in r}
+    for name, res in outputs(work["pack"]).items():
+        w, h = fixed.get(res, (1280, 720))
         a = np.load(tmp_path / f"{name}.npy")
-        assert a.shape == (720, 1280, 4) and np.isfinite(a).all(), name
-        assert read_png(tmp_path / f"{name}.png").shape == (720, 1280, 3)
+        assert a.shape == (h, w, 4) and np.isfinite(a).all(), name
+        assert read_png(tmp_path / f"{name}.png").shape == (h, w, 3)

@@ -161,18 +161,19 @@ def test_the_grid_runs_at_256x256_whatever_the_frame_size(tmp_path):
     assert frame.size_multiple == 1            # fixed sizes are no fraction of the frame's
 
 
-def test_a_reader_not_declared_any_size_is_a_located_error(tmp_path, monkeypatch):
+def test_a_read_at_another_fixed_size_is_a_located_error(tmp_path, monkeypatch):
+    """A pass reading a fixed-size resource texel for texel (no any_size) runs at its size;
+    one that has a fixed size of its own and reads another (here the advection planted at
+    128x128 under the 256x256 iterations) is a located E-frame error naming both sizes."""
     import dataclasses
 
     from shadergen import frame as frame_mod
     from shadergen.errors import ShadergenError
     cat = dict(techniques())
-    t = cat["water_ns_normal"]
-    cat["water_ns_normal"] = dataclasses.replace(t, inputs=t.inputs | {
-        "velocity": dataclasses.replace(t.inputs["velocity"], any_size=False)})
+    cat["water_ns_advect"] = dataclasses.replace(cat["water_ns_advect"], frame_size=(128, 128))
     monkeypatch.setattr(frame_mod, "techniques", lambda: cat)
     with pytest.raises(ShadergenError) as e:
         _grid_frame(tmp_path)
     d = e.value.diagnostics[0]
-    assert d.code == "E-frame" and d.span is not None and d.span.line == 5   # the ns_normal use
-    assert "256x256" in d.message and "any_size" in d.hint
+    assert d.code == "E-frame" and d.span is not None and d.span.line == 3   # the ns_jacobi use
+    assert "128x128" in d.message and "256x256" in d.message and "any_size" in d.hint
