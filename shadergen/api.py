@@ -85,6 +85,11 @@ def _variant(technique: str, target: str, params: dict | None) -> Variant:
         why = t.params[n].problem(value)
         if why:
             raise fail(f"{technique}: parameter {why}", code="E-type")
+    values = {n: p.default for n, p in t.params.items()} | params
+    for n, value in values.items():
+        why = t.params[n].count_problem(value, values)
+        if why:
+            raise fail(f"{technique}: parameter {why}", code="E-length")
     # Every parameter that may be a uniform is one, so the same source serves any value.
     pv = {n: ParamValue(n, p.type, params.get(n, p.default), p.uniform)
           for n, p in t.params.items()}

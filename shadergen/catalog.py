@@ -32,11 +32,20 @@ class Param:
     unit: str = ""
     doc: str = ""
     uniform: bool = False        # may the DSL make it a run-time uniform?
+    # a list parameter read item by item up to an int parameter's value (technique.toml
+    # `count = "waves"`): it must hold at least that many items (count_problem)
+    count: str = ""
 
     def problem(self, value) -> str | None:
         """Why `value` (from the API or a pack manifest, not the DSL, which checks its own
         syntax tree) is not a valid value of this parameter, or None."""
         n = PARAM_COMPONENTS.get(self.type)
+        if n is None and self.type.startswith("list<float"):    # a list of numbers
+            bad = [c for c in value if self._bad_number(c)] if \
+                isinstance(value, (list, tuple)) and value else [value]
+            return None if not bad else (
+                f"{self.name} = {value!r}: {bad[0]!r} is not a number"
+                + (f" in [{self.range[0]:g}, {self.range[1]:g}]" if self.range else ""))
         if n is None:                   # enum / list / record: checked by the DSL only
             return None
         if self.type == "bool":
@@ -52,6 +61,21 @@ class Param:
         if self.range and not all(self.range[0] <= c <= self.range[1] for c in comps):
             return (f"{self.name} = {value!r} is outside its range "
                     f"[{self.range[0]:g}, {self.range[1]:g}]{' ' + self.unit if self.unit else ''}")
+        return None
+
+    def _bad_number(self, c) -> bool:
+        return not (isinstance(c, (int, float)) and not isinstance(c, bool) and math.isfinite(c)
+                    and (not self.range or self.range[0] <= c <= self.range[1]))
+
+    def count_problem(self, value, values: dict) -> str | None:
+        """Why list `value` is shorter than its `count` parameter's value in `values` (the
+        use's parameters), or None."""
+        if not self.count or self.count not in values:
+            return None
+        need = int(values[self.count])
+        if isinstance(value, (list, tuple)) and len(value) < need:
+            return (f"{self.name} has {len(value)} item(s) but {self.count} = {need} reads "
+                    f"{need}: give at least {need}, or lower {self.count}")
         return None
 
     def to_json(self) -> dict:
@@ -134,6 +158,14 @@ class Quality:
     # why the shipped default is not on the measured Pareto front, where it is not
     # (docs/bench.md: every default is on the front or says why)
     why_default: str = ""
+    # "truth": each setting approximates the truth (taps, lobes), its error is against the
+    # truth's reference; "setting": a content knob (water_gerstner's waves: fewer waves are
+    # another sea, not a cheaper one), each setting against its own reference
+    against: str = "truth"
+
+    @property
+    def content(self) -> bool:
+        return self.against == "setting"
 
 
 @dataclass(frozen=True)
@@ -182,7 +214,7 @@ class Technique:
             "inputs": [i.to_json() for i in self.inputs.values()],
             "outputs": [o.to_json() for o in self.outputs.values()],
             "targets": targets, "requires": list(self.requires),
-            "quality": {n: {"values": list(q.values), "truth": q.truth}
+            "quality": {n: {"values": list(q.values), "truth": q.truth, "against": q.against}
                         for n, q in self.quality.items()},
             "tolerance": {"max_abs": self.tolerance.max_abs, "reason": self.tolerance.reason},
         }
@@ -203,7 +235,7 @@ def _load(folder: Path) -> Technique:
     params = {n: Param(name=n, type=p["type"], default=p.get("default"),
                        range=tuple(p["range"]) if "range" in p else None,
                        unit=p.get("unit", ""), doc=p.get("doc", ""),
-                       uniform=p.get("uniform", False))
+                       uniform=p.get("uniform", False), count=p.get("count", ""))
               for n, p in data.get("params", {}).items()}
     inputs = {n: Input(name=n, **i) for n, i in data.get("inputs", {}).items()}
     outputs = {n: Output(name=n, **o) for n, o in data.get("outputs", {}).items()}
@@ -214,7 +246,7 @@ def _load(folder: Path) -> Technique:
         tolerance=Tolerance(**data["tolerance"]), summary=data.get("summary", ""),
         stage=data.get("stage", ""), requires=tuple(data.get("requires", ())),
         quality={n: Quality(tuple(q["values"]), q["truth"], q.get("doc", ""),
-                         q.get("default_off_front", ""))
+                         q.get("default_off_front", ""), q.get("against", "truth"))
                  for n, q in data.get("quality", {}).items()},
         min_size=tuple(data.get("min_size", (1, 1))), repeat=data.get("repeat", 1),
         repeat_scale=data.get("repeat_scale", 1.0),

@@ -45,16 +45,33 @@ def _rel(path) -> str:
     return path.relative_to(path.parents[1]).as_posix()
 
 
+class _Items(list):
+    """A list parameter's literals: spelled item by item (`p.name[i]`), never whole."""
+
+    def __init__(self, name: str, items: list[str]):
+        super().__init__(items)
+        self.name = name
+
+    def __str__(self) -> str:
+        raise ValueError(f"list parameter {self.name} has no spelling as a whole: "
+                         f"the template must spell its items, p.{self.name}[i]")
+
+
 class _Spelled(Mapping):
     """`p.<name>` in a template: a constant's literal or a uniform's name, spelled when used
-    (so a parameter only the template logic reads needs no spelling in the target)."""
+    (so a parameter only the template logic reads needs no spelling in the target); a
+    `list<float, ...>` constant is the list of its items' literals (`p.amplitude[i]`)."""
 
     def __init__(self, v: Variant):
         self._v = v
 
-    def __getitem__(self, name: str) -> str:
+    def __getitem__(self, name: str):
         pv = self._v.params[name]
-        return uniform_name(name) if pv.uniform else self._v.target.literal(pv.value, pv.type)
+        if pv.uniform:
+            return uniform_name(name)
+        if pv.type.startswith("list<float"):     # a list of numbers: a list of literals
+            return _Items(name, [self._v.target.literal(x, "float") for x in pv.value])
+        return self._v.target.literal(pv.value, pv.type)
 
     def __iter__(self):
         return iter(self._v.params)

@@ -222,6 +222,8 @@ def test_the_committed_cost_table_covers_every_declared_knob():
     table = costs.load(costs.DEFAULT_CLASS)["costs"]
     for t in techniques().values():
         for k, q in t.quality.items():
+            if q.content:            # not `auto`-able: the table is for auto knobs
+                continue
             have = table.get(t.name, {}).get(k, {})
             missing = [v for v in set(q.values) | {q.truth} if costs.key(v) not in have]
             assert not missing, f"{t.name}.{k}: no cost for {missing}: run docs/bench.md's command"
@@ -275,3 +277,26 @@ def test_auto_on_a_parameter_that_is_no_quality_knob_is_located():
         check_source(text, "t.sg")
     d = e.value.diagnostics[0]
     assert d.code == "E-auto" and "not a quality knob" in d.message and d.span.line == 2
+
+
+def test_a_content_knob_is_measured_against_its_own_setting():
+    """water_gerstner's waves (against = "setting"): fewer waves are another sea, so each
+    backend error is against the reference at that wave count (small: float32 arithmetic),
+    while the float64 column says how far that sea is from the truth's (metres); the front
+    does not rank it, and `auto` refuses it."""
+    name = _target()
+    r = bench([technique_case("water_gerstner")], size=(32, 16), target_names=[name],
+              knob="waves", repeat=1)
+    (s,) = r.cases[0].sweeps
+    assert s.content and [p.value for p in s.points] == [1, 2, 4, 8, 16]
+    tol = techniques()["water_gerstner"].tolerance.max_abs
+    for p in s.points:
+        assert p.error[name]["max_abs"] <= tol, p.value
+    assert all(p.algorithmic["max_abs"] > 0.1 for p in s.points if p.value != 16)
+    assert s.default_on_front(name) is None
+    from shadergen.bench.tables import text
+    assert "content" in text(r) and "NO REASON" not in text(r)
+    from shadergen.dsl import check_source
+    with pytest.raises(ShadergenError, match="content"):
+        check_source("material m : water {\n  geometry = water_gerstner(waves: auto(0.1))\n}\n"
+                     "scene s { use m  targets glsl }\n", "auto.sg")

@@ -3,8 +3,9 @@ against its error, over each quality knob's settings; the bandwidth bound beside
 the folded build against the one with every uniformable parameter a uniform.
 
 Errors are max_abs (the measure `error_budget` and `auto` budgets use) and rmse of the
-backend's output against the float64 reference at the knob's truth setting; the reference's
-own error at each setting (`algorithmic`) is beside it. Only ratios within one run mean much
+backend's output against the float64 reference at the knob's truth setting (a content knob,
+`against = "setting"`: at the setting itself); the reference's own error at each setting
+against the truth (`algorithmic`) is beside it. Only ratios within one run mean much
 on a shared machine: every figure of a case comes from the same run.
 """
 from __future__ import annotations
@@ -61,8 +62,11 @@ class Sweep:
     default: object                    # the use's setting (the shipped default by --technique)
     points: list[Point]
     why_default: str = ""              # [quality.<knob>] default_off_front, where declared
+    content: bool = False              # [quality.<knob>] against = "setting"
 
     def default_on_front(self, target: str) -> bool | None:
+        if self.content:           # a content knob's settings are not ranked by cost
+            return None
         for p in self.points:
             if p.value == self.default and target in p.on_front:
                 return p.on_front[target]
@@ -70,6 +74,7 @@ class Sweep:
 
     def to_json(self) -> dict:
         return {"knob": self.knob, "truth": self.truth, "default": self.default,
+                "against": "setting" if self.content else "truth",
                 "why_default": self.why_default, "points": [p.to_json() for p in self.points]}
 
 
@@ -216,12 +221,17 @@ def bench(cases: list[Case], size=(128, 128), target_names: list[str] | None = N
             values = sorted(set(q.values) | {q.truth})
             points = [Point(v, _error(REFERENCES[t.name](inputs, case.params | {k: v}),
                                       truth_ref, t)) for v in values]
+            # a content knob's backend error is against the reference at its own setting
+            refs = [REFERENCES[t.name](inputs, case.params | {k: v}) if q.content else
+                    truth_ref for v in values]
             for n in emitting:
                 reqs = [request(n, case.params | {k: v}, False)[1] for v in values]
-                for p, req, tm in zip(points, reqs, time_passes(runners[n], reqs, repeat)):
+                for p, ref, req, tm in zip(points, refs, reqs,
+                                           time_passes(runners[n], reqs, repeat)):
                     p.time[n] = tm
-                    p.error[n] = _error(runners[n].run(req), truth_ref, t)
-            res.sweeps.append(Sweep(k, q.truth, case.params[k], points, q.why_default))
+                    p.error[n] = _error(runners[n].run(req), ref, t)
+            res.sweeps.append(Sweep(k, q.truth, case.params[k], points, q.why_default,
+                                    q.content))
         for s in res.sweeps:
             for n in emitting:
                 marks = front([(p.time[n].median, p.error[n]["max_abs"]) for p in s.points])

@@ -41,6 +41,13 @@ def _rows_sweep(s, names) -> list[list[str]]:
     return rows
 
 
+def _against(s) -> str:
+    if s.content:
+        return (f"(a content knob: each setting's backend error against the float64 reference "
+                f"at that setting; float64 max_abs: that setting's surface against {_v(s.truth)})")
+    return f"against truth {_v(s.truth)}"
+
+
 def _align(rows) -> str:
     widths = [max(len(r[i]) for r in rows) for i in range(len(rows[0]))]
     return "\n".join("  ".join(c.rjust(w) for c, w in zip(r, widths)) for r in rows)
@@ -52,6 +59,9 @@ def _md(rows) -> str:
 
 
 def _front_note(s, names) -> str:
+    if s.content:
+        return (f"{s.knob} is content (each setting is another result): the front does not "
+                f"rank it, default {s.knob} = {_v(s.default)} is the material's choice")
     off = [n for n in names if s.default_on_front(n) is False]
     if not off:
         return f"default {s.knob} = {_v(s.default)} is on the measured front on every target"
@@ -67,7 +77,7 @@ def text(r: BenchResult) -> str:
                 _align(_rows_base(r, c))]
         for s in c.sweeps:
             names = sorted(s.points[0].time)
-            out += [f"  {s.knob} against truth {_v(s.truth)} (* = Pareto front of time, error)",
+            out += [f"  {s.knob} {_against(s)} (* = Pareto front of time, error)",
                     _align(_rows_sweep(s, names)), "  " + _front_note(s, names)]
     return "\n".join(out)
 
@@ -85,7 +95,7 @@ def markdown(r: BenchResult, plots: dict | None = None) -> str:
                 _md(_rows_base(r, c)), ""]
         for s in c.sweeps:
             names = sorted(s.points[0].time)
-            out += [f"`{s.knob}` against truth {_v(s.truth)} (`*`: on the Pareto front of "
+            out += [f"`{s.knob}` {_against(s)} (`*`: on the Pareto front of "
                     f"time and error on that target):", "", _md(_rows_sweep(s, names)), "",
                     _front_note(s, names) + ".", ""]
             link = plots.get(plot_name(c.case, s.knob))

@@ -149,6 +149,12 @@ class _Checker:
                        f"auto", v.span, hint=f"its knobs: {knobs}" if knobs else
                        f"{tech} declares no [quality.*] knob", code="E-auto")
             return None
+        if q.content:
+            self.error(f"parameter '{p.name}' of {tech} is content, not a cost knob: it cannot "
+                       f"be auto (each setting is another result, none approximates another)",
+                       v.span, hint=f"write the {p.name} you want, e.g. {p.name}: {q.truth}",
+                       code="E-auto")
+            return None
         budget = None
         if v.value is not None:
             budget = Converter(self.error, f"the error budget of auto '{p.name}'",
@@ -289,6 +295,12 @@ class _Checker:
                 missing.append(p)
             else:
                 params[p.name] = ir.ParamValue(p.name, p.type, p.default)
+        values = {n: pv.value for n, pv in params.items() if not pv.uniform}
+        for n, pv in params.items():
+            why = t.params[n].count_problem(pv.value, values)
+            if why:
+                self.error(f"parameter '{n}' of {t.name}: {why}",
+                           given[n].span if n in given else a.span, code="E-length")
         if missing:
             self.error(f"{t.name} needs argument(s) {', '.join(p.name for p in missing)}",
                        a.technique_span, hint="e.g. " + ", ".join(

@@ -6,7 +6,8 @@ Written from the formulas of the sources (numpy float64), never from the templat
   (../shared/TECHNIQUES.md s7): for wave i with amplitude A_i, wavelength L_i, speed s_i and
   unit direction D_i = (cos a_i, sin a_i), w_i = 2 pi / L_i, phi_i = s_i w_i,
   theta_i = w_i D_i.(x, y) + phi_i t, C_i = cos theta_i, S_i = sin theta_i,
-  Q_i = Q / (w_i A_i numWaves) and
+  Q_i = q_i / (w_i A_i numWaves) with a steepness q_i per wave (slide 79: waves "differ
+  [in] amplitude, frequency, direction, roughness"; Finch's single Q when all are equal) and
       P = (x + sum Q_i A_i D_i.x C_i, y + sum Q_i A_i D_i.y C_i, sum A_i S_i)
       N = (-sum D_i.x w_i A_i C_i, -sum D_i.y w_i A_i C_i, 1 - sum Q_i w_i A_i S_i).
   Shore fade-out (slide 81, "wave amplitude is attenuated with vertex distance to sea
@@ -33,7 +34,7 @@ def gerstner(xy: np.ndarray, depth: np.ndarray, params: dict):
         return np.asarray(params[name], np.float32).astype(np.float64)  # rounding moves theta 2e-4 rad
     amp, length = f32("amplitude"), f32("wavelength")
     speed, angle = f32("speed"), f32("direction")
-    q, t = float(f32("steepness")), float(f32("time"))
+    q, t = f32("steepness"), float(f32("time"))
     f = np.clip(depth / params["fade_depth"], 0.0, 1.0)
     shape = xy.shape[:-1] + (3,)
     p, nrm = np.zeros(shape), np.zeros(shape)
@@ -46,7 +47,7 @@ def gerstner(xy: np.ndarray, depth: np.ndarray, params: dict):
         d = np.array([np.cos(angle[i]), np.sin(angle[i])])
         theta = w * (xy @ d) + phi * t
         c, s = np.cos(theta), np.sin(theta)
-        qi = q / (w * amp[i] * n)
+        qi = q[i] / (w * amp[i] * n)
         a = f * amp[i]                                   # the faded amplitude
         p[..., 0] += qi * a * d[0] * c
         p[..., 1] += qi * a * d[1] * c

@@ -44,13 +44,13 @@ def _monotonic(px):
 def test_steepness_up_to_one_never_loops(backend):
     require_runner(targets()[backend].runner)
     for q in (0.5, 1.0):
-        p, n = _gerstner(backend, _row(), steepness=q, **ALONG_X)
+        p, n = _gerstner(backend, _row(), steepness=[q] * 4, **ALONG_X)
         assert _monotonic(p[..., 0]), q
         assert n[..., 2].min() > 0.0, q                  # the surface never faces down
     # the check has teeth: past the declared range (which the api refuses) the same waves
     # loop, shown with the float64 formulas
     g = _row()
-    p, _, _ = ref.gerstner(g[..., :2], g[..., 2], DEFAULTS | ALONG_X | {"steepness": 3.0})
+    p, _, _ = ref.gerstner(g[..., :2], g[..., 2], DEFAULTS | ALONG_X | {"steepness": [3.0] * 4})
     assert not _monotonic(p[..., 0])
 
 
@@ -110,3 +110,43 @@ def test_time_at_the_end_of_its_range_validates(backend):
     (b,) = r.backends
     assert b.status == "ok", {k: m.max_abs for k, m in b.metrics.items()}
     assert max(m.max_abs for m in b.metrics.values()) < 1e-5
+
+
+@pytest.mark.parametrize("backend", TARGETS)
+def test_sixteen_waves_with_their_own_steepness_validate(backend):
+    """Any number of waves up to the declared 16, each with its own steepness (slide 79's
+    per-wave "roughness"): within the tolerance on every backend, and the steepness is per
+    wave: the sharpest single wave of the set (steepness 1, the others 0) moves x, changing
+    only another wave's steepness moves x elsewhere."""
+    require_runner(targets()[backend].runner)
+    r = api.validate_technique("water_gerstner", {"waves": 16, "exact_normal": True},
+                               backends=[backend], size=(96, 64))
+    (b,) = r.backends
+    assert b.status == "ok", {k: m.max_abs for k, m in b.metrics.items()}
+    flat = [0.0] * 16
+    g = _row(64)
+    base, _ = _gerstner(backend, g, waves=16, steepness=flat)
+    assert np.abs(base[..., 0] - g[..., 0]).max() < 1e-6     # no steepness: x stays put
+    for i in (0, 15):
+        one = flat[:i] + [1.0] + flat[i + 1:]
+        p, _ = _gerstner(backend, g, waves=16, steepness=one)
+        want, _, _ = ref.gerstner(g[..., :2], g[..., 2], DEFAULTS | {"waves": 16,
+                                                                      "steepness": one})
+        assert np.abs(p[..., :3] - want).max() < 5e-5
+        assert np.abs(p[..., 0] - g[..., 0]).max() > 1e-3    # this wave alone moves x
+
+
+def test_a_list_shorter_than_waves_is_a_located_error(tmp_path):
+    from shadergen.dsl import check_file
+    from shadergen.errors import ShadergenError
+    f = tmp_path / "short.sg"
+    f.write_text("material m : water {\n  geometry = water_gerstner(waves: 3, "
+                 "amplitude: [0.3m, 0.2m])\n}\nscene s { use m  targets glsl }\n")
+    with pytest.raises(ShadergenError) as e:
+        check_file(f)
+    text = str(e.value)
+    assert "short.sg:2:" in text and [d.code for d in e.value.diagnostics] == ["E-length"] \
+        and "waves = 3" in text
+    with pytest.raises(ShadergenError):
+        api.run_technique("water_gerstner", {"grid": _row(4)}, {"waves": 5,
+                                                                "amplitude": [0.1] * 4}, "glsl")
