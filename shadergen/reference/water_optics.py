@@ -80,6 +80,17 @@ def underwater_light(px: WaterPixel, params: dict):
     blurred = np.stack([sample_linear(px.blur, uvs[c])[..., c] for c in range(3)], -1)
     t = np.clip(dist / params["tyndall_distance"], 0.0, 1.0)
     light = sharp * (1 - t) + blurred * t
-    light = light * np.exp(-np.asarray(params["extinction"], float) * dist)
+    ext = np.asarray(params["extinction"], float)
+    # slide 90: extinct(L, distanceToSurface): the sky light down to the sampled point (its
+    # depth under the shaded surface point, y up), then up the ray (slide 88's ray length)
+    below = np.maximum(px.p[..., 1] - cam.reconstruct(uvs[1], g[..., 3])[..., 1], 0.0)[..., None]
+    light = light * np.exp(-ext * (below + dist))
+    # scatter(sL, distanceToCamera, attackAngle): the camera is above the water, so the ray's
+    # water part is D; the light scattered into it is the sky's at the depth of its middle,
+    # D cos(theta_t) / 2, theta_t the refracted angle of the attack angle (Snell's law)
+    cos_a = np.clip(-np.sum(px.n * px.i, -1), 0.0, 1.0)[..., None]
+    sin_t = np.sqrt(1.0 - cos_a ** 2) / ior[1]
+    inscatter = np.asarray(params["scatter_color"], float) * np.exp(
+        -ext * 0.5 * dist * np.sqrt(1.0 - sin_t ** 2))
     keep = np.exp(-params["scattering"] * dist)
-    return np.asarray(params["scatter_color"], float) * (1 - keep) + light * keep, dist[..., 0]
+    return inscatter * (1 - keep) + light * keep, dist[..., 0]
