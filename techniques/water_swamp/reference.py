@@ -10,26 +10,15 @@ from shadergen.reference.optics import refract, schlick   # Snell's law; Schlick
 from shadergen.reference.rgbm import rgbm_decode
 from shadergen.reference.texture import pixel_uv, sample_linear
 from shadergen.reference.water_optics import Camera
-from shadergen.tables.water import swamp_ripple_octaves
+from shadergen.reference.ripples import ripples
 
 
 def swamp_normal(xz: np.ndarray, params: dict) -> np.ndarray:
-    """The swamp's own surface normal (slide 102, "different surface normals"): the height
-    field h = sum_k A_k sin(w_k D_k.(x, z) + w_k speed t), A_k = ripple_height a_k,
-    L_k = ripple_length r_k, w_k = 2 pi / L_k (the octaves of shadergen/tables/water.py), and
-    N = normalize(-dh/dx, 1, -dh/dz), dh/dx = sum A_k w_k D_k.x cos(theta_k). Evaluated at the
-    float32 parameter values the shader receives (its temporal phase is exact in double-float
-    to ~1 ULP of a period, as water_gerstner's)."""
-    def f32(name):
-        return float(np.float32(params[name]))
-    height, length, speed, t = (f32(n) for n in ("ripple_height", "ripple_length",
-                                                  "ripple_speed", "time"))
-    slope = np.zeros(xz.shape)
-    for amp, rel, dx, dz in swamp_ripple_octaves():
-        lk = float(np.float32(length * rel))        # the shader's float32 product
-        w = 2.0 * np.pi / lk
-        theta = w * (xz[..., 0] * dx + xz[..., 1] * dz) + 2.0 * np.pi * (speed * t / lk)
-        slope += (height * amp * w * np.cos(theta))[..., None] * np.array([dx, dz])
+    """The swamp's own surface normal (slide 102, "different surface normals"): the still
+    surface under its ripple octaves (shadergen/reference/ripples.py),
+    N = normalize(-dh/dx, 1, -dh/dz)."""
+    slope, _ = ripples(xz, params["time"], params["ripple_height"], params["ripple_length"],
+                       params["ripple_speed"])
     n = np.stack([-slope[..., 0], np.ones(xz.shape[:-1]), -slope[..., 1]], -1)
     return normalize(n)
 
