@@ -1,5 +1,5 @@
-"""The water pictures of docs/techniques.md (ocean, swamp and river water and the light from
-below): float64 references of examples/water.sg's materials on the default validation inputs,
+"""The water pictures of docs/techniques.md (ocean, swamp and river water, decals and the light
+from below): float64 references of examples/water.sg's materials on the default validation inputs,
 with the OpenCL error heatmap where one is shown, panels side by side, the report's display
 mapping: python benchmarks/water_pictures.py [--size 256x192] -> docs/img/water_*.png"""
 from __future__ import annotations
@@ -68,6 +68,13 @@ def main(argv=None) -> int:
     col = api.run_reference("water_surface", surf, ps, size=size)["color"]
     _save("water_river", [_panel(shown), _panel(0.5 + 0.5 * flow["normal"][..., :3] * [4, 1, 4]
                                                 - [0, 0.5, 0]), _panel(col)])
+    # decals: the water pass's colour, the decal texture, sea_decals
+    p = uses[("sea_decals", "decals")]
+    inp = api.default_inputs("water_decals", size)
+    ref = api.run_reference("water_decals", inp, p, size=size)["color"]
+    decal = inp["decal"].astype(np.float64)
+    shown = decal[..., :3] * decal[..., 3:] + 0.5 * (1 - decal[..., 3:])
+    _save("water_decals", [_panel(inp["water"]), _panel(shown), _panel(ref, inp["water"])])
     return 0
 
 

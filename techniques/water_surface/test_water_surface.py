@@ -15,4 +15,4 @@ def test_the_example_scene_validates():
     assert report.ok, report.failures
     assert {c.technique for c in report.cases} == {
         "water_gerstner", "water_rgbm_encode", "water_rgbm_decode", "water_surface",
-        "water_underwater", "water_caustics", "water_swamp", "water_river"}
+        "water_underwater", "water_caustics", "water_swamp", "water_river", "water_decals"}
