@@ -23,6 +23,7 @@ class Variant:
     target: Target
     params: dict[str, ir.ParamValue]
     span: Span | None = None
+    precision: str = "high"      # the scene's precision mode (precision_modes.py)
 
     @property
     def entry(self) -> str:
@@ -30,7 +31,7 @@ class Variant:
 
     @property
     def file(self) -> str:
-        return f"{self.material}/{self.slot}.{self.target.file_ext}"
+        return f"{self.material}/{self.slot}.{self.target.file_ext_for(self.stage)}"
 
     @property
     def stage(self) -> str:
@@ -156,20 +157,29 @@ def make_plan(scene: ir.Scene, only_targets: list[str] | None = None) -> Plan:
     cat, tgt = techniques(), targets()
     frame = build_frame(scene)
     names = [t for t in scene.targets if only_targets is None or t in only_targets]
-    variants = [Variant(m.name, u.slot, cat[u.technique], tgt[t], u.params, u.span)
+    mode = scene.settings.get("precision", "high")
+    variants = [Variant(m.name, u.slot, cat[u.technique], tgt[t], u.params, u.span, mode)
                 for m in scene.materials for u in m.uses for t in names]
     for name, span in _scene_passes(scene):
         t = cat[name]
         defaults = {n: ir.ParamValue(n, p.type, p.default) for n, p in t.params.items()}
-        variants += [Variant(SCENE_PASS, t.slot, t, tgt[tn], defaults, span) for tn in names]
+        variants += [Variant(SCENE_PASS, t.slot, t, tgt[tn], defaults, span, mode)
+                     for tn in names]
     # a target emits only the techniques it has a form of (Target.emits): the rest is noted
     notes = []
     for tn in names:
         lacking = sorted({v.technique.name for v in variants
                           if v.target.name == tn and not v.target.emits(v.technique.name)})
-        if lacking:
-            notes.append(f"target {tn} has no form of {', '.join(lacking)}: not emitted for "
+        # a vertex program where the target has no vertex entry point: said as such
+        staged = [n for n in lacking if cat[n].stage == "vert" and
+                  "vert" not in tgt[tn].stages]
+        listed = [n for n in lacking if n not in staged]
+        if listed:
+            notes.append(f"target {tn} has no form of {', '.join(listed)}: not emitted for "
                          f"{tn} (targets/{tgt[tn].folder.name}/target.toml `techniques`)")
+        if staged:
+            notes.append(f"target {tn} has no vertex stage for {', '.join(staged)}: not "
+                         f"emitted for {tn} (docs/geometry.md)")
     if frame is not None:
         live = {(p.material, p.slot) for p in frame.passes}
         variants = [v for v in variants if (v.material, v.slot) in live]
