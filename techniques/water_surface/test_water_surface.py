@@ -16,5 +16,6 @@ def test_the_example_scene_validates():
     assert {c.technique for c in report.cases} == {
         "water_gerstner", "water_rgbm_encode", "water_rgbm_decode", "water_surface",
         "water_underwater", "water_caustics", "water_swamp", "water_normal_blend",
-        "water_fft_spectrum", "water_fft_butterfly", "water_fft_normal",
-        "water_river", "water_decals"}
+        "water_fft_spectrum", "water_fft_butterfly", "water_fft_normal", "water_ns_advect",
+        "water_ns_jacobi", "water_ns_project", "water_ns_normal", "water_muddy",
+        "water_gerstner_mesh", "water_reflection_blur", "water_river", "water_decals"}
