@@ -11,7 +11,9 @@ from __future__ import annotations
 import numpy as np
 
 from shadergen.reference import normalize, reference, rgba
-from shadergen.techniques.water_gerstner.reference import gerstner
+# the module, not the name: importing water_gerstner's reference first runs the reference
+# discovery, which imports this module while that one is still half-initialized
+from shadergen.techniques.water_gerstner import reference as _water_gerstner
 
 
 def tangent(n: np.ndarray) -> np.ndarray:
@@ -24,7 +26,7 @@ def tangent(n: np.ndarray) -> np.ndarray:
 @reference("water_gerstner_mesh")
 def water_gerstner_mesh(inputs: dict, params: dict) -> dict:
     g = inputs["grid"].astype(np.float64)
-    p, nrm, f = gerstner(g[..., :2], g[..., 2], params)
+    p, nrm, f = _water_gerstner.gerstner(g[..., :2], g[..., 2], params)
     n = normalize(nrm)
     return {"position": np.concatenate([p, f[..., None]], -1), "normal": rgba(n),
             "tangent": rgba(tangent(n))}
