@@ -63,7 +63,7 @@ def test_a_technique_without_a_cpu_form_is_not_emitted_for_cpp():
     assert cpp == {"water_gerstner"}
     gpu = {v.technique.name for v in plan.variants if v.target.name == "glsl"}
     assert "water_surface" in gpu
-    (note,) = [n for n in plan.notes if "cpp" in n]
+    (note,) = [n for n in plan.notes if "cpp has no form" in n]
     assert "water_surface" in note and "water_gerstner" not in note
     r = CliRunner().invoke(main, ["list", "--json"])
     by_name = {t["name"]: t["targets"] for t in json.loads(r.output)}
