@@ -300,3 +300,13 @@ def test_a_content_knob_is_measured_against_its_own_setting():
     with pytest.raises(ShadergenError, match="content"):
         check_source("material m : water {\n  geometry = water_gerstner(waves: auto(0.1))\n}\n"
                      "scene s { use m  targets glsl }\n", "auto.sg")
+
+
+def test_a_geometry_pass_is_said_not_timed_rather_than_timed_as_a_screen_pass():
+    name = _target()
+    r = bench([technique_case("water_gerstner_mesh")], size=(16, 16), target_names=[name],
+              repeat=1)
+    (why,) = r.not_timed.values()
+    assert r.cases == [] and list(r.not_timed) == ["bench.geometry (water_gerstner_mesh)"]
+    assert "geometry pass" in why
+    assert r.to_json()["not_timed"] == r.not_timed
