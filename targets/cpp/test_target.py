@@ -35,7 +35,7 @@ def _water_entries():
 
 def test_water_headers_pass_the_strict_check():
     entries = _water_entries()
-    assert {e.variant.material for e in entries} == {"ocean_waves", "lake_waves"}
+    assert {e.variant.material for e in entries} == {"ocean_waves", "ocean_swell", "lake_waves"}
     for e in entries:
         r = strict_or_skip(check_source, _cpp(), e.source, e.variant.file, "cpu")
         assert r.ok, str(r)
