@@ -75,11 +75,10 @@ class PackEntry:
         return self.source.encode()
 
     def manifest_record(self) -> str:
-        """Its record in the manifest's "variants", as the manifest spells it (the hash of
-        its compiled form in it: a missing tool or a rejected source as binary_spec says)."""
-        v = self.variant
-        return _built(lambda: jsonfmt.item_at(_variant_json(self), VARIANT_INDENT),
-                      f"{v.file} for target {v.target.name}", v.span)
+        """Its record in the manifest's "variants", as the manifest spells it."""
+        if binaries.declared(self.variant.target):
+            self.binary_spec()     # its hash needs the compile: a missing tool is located
+        return jsonfmt.item_at(_variant_json(self), VARIANT_INDENT)
 
     def binary_spec(self) -> bytes | Reuse:
         """What write_pack writes for its compiled form (see binary; a missing tool or a

@@ -35,6 +35,7 @@ from ..runners import BackendUnavailable, CompileError, get_runner
 from ..runners.base import EXACT_FILTERING, RunRequest
 from .cases import Plant, param_sets, plant_inputs, plants
 from .domain import domain_of
+from ..validate import request_stage
 
 DEFAULT_SIZE = (32, 32)
 BACKWARD_SAMPLES = 8          # reference evaluations spanning a backward-error interval
@@ -220,7 +221,7 @@ def stress_technique(t: Technique, variants: dict, base: dict, count: int = 8, s
                                        for p in v.uniforms},
                              outputs=list(t.outputs),
                              options=precision_modes.build_options(v.target, mode),
-                             stage=v.stage if v.stage in ("comp", "vert") else "",
+                             stage=request_stage(v),
                              defines=list(defines) +
                              ([EXACT_FILTERING] if t.filters_linearly else []))
             try:

@@ -18,4 +18,4 @@ def test_the_example_scene_validates():
         "water_underwater", "water_caustics", "water_swamp", "water_normal_blend",
         "water_fft_spectrum", "water_fft_butterfly", "water_fft_normal", "water_reflection_blur",
         "water_ns_advect", "water_ns_jacobi", "water_ns_project", "water_ns_normal", "water_muddy",
-        "water_gerstner_mesh"}
+        "water_gerstner_mesh", "water_river", "water_decals"}

@@ -10,6 +10,17 @@ from shadergen.reference.optics import refract, schlick   # Snell's law; Schlick
 from shadergen.reference.rgbm import rgbm_decode
 from shadergen.reference.texture import pixel_uv, sample_linear
 from shadergen.reference.water_optics import Camera, mirror
+from shadergen.reference.ripples import ripples
+
+
+def swamp_normal(xz: np.ndarray, params: dict) -> np.ndarray:
+    """The swamp's own surface normal (slide 102, "different surface normals"): the still
+    surface under its ripple octaves (shadergen/reference/ripples.py),
+    N = normalize(-dh/dx, 1, -dh/dz)."""
+    slope, _ = ripples(xz, params["time"], params["ripple_height"], params["ripple_length"],
+                       params["ripple_speed"])
+    n = np.stack([-slope[..., 0], np.ones(xz.shape[:-1]), -slope[..., 1]], -1)
+    return normalize(n)
 
 
 # -- swamp water (slide 102) -----------------------------------------------------------------
@@ -22,8 +33,7 @@ def water_swamp(inputs: dict, params: dict) -> dict:
     p = s[..., :3]
     i = p - cam.eye
     i = normalize(i)
-    nrm = inputs["normal"][..., :3].astype(np.float64)
-    nrm = normalize(nrm)
+    nrm = swamp_normal(p[..., [0, 2]], params)            # its own normals, not the ocean's
     path = inputs["depth"][..., 3:4].astype(np.float64)
     ior = params["ior"]
     uv = cam.project(p + path * refract(i, nrm, 1.0 / ior))
