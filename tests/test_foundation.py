@@ -80,6 +80,7 @@ def test_constants_are_folded_and_uniforms_declared(tmp_path):
     assert "double" not in cl_src
 
 
+@pytest.mark.slow          # the whole showcase, every backend: ~50 s of a 2-core run
 def test_validate_showcase_passes_on_both_backends():
     require_runner("glsl"), require_runner("opencl")
     r = cli("validate", SHOWCASE)

@@ -186,6 +186,7 @@ def test_a_shader_reading_the_wrong_pyramid_level_fails_frame_validation(tmp_pat
     assert not report.ok and not any(m.ok for m in win.isolated.values())
 
 
+@pytest.mark.slow          # the whole example frame chained: ~40 s of a 2-core run
 def test_cli_validates_the_example_frame_and_refuses_a_scene_without_one(tmp_path):
     import subprocess
     import sys

@@ -121,6 +121,7 @@ def outputs(pack_dir: Path) -> dict[str, str]:
     return {o["name"]: o["resource"] for o in m["frame"]["outputs"]}
 
 
+@pytest.mark.slow          # the whole frame per target: 12-30 s each on a 2-core run
 @pytest.mark.parametrize("target", TARGETS)
 def test_host_renders_what_the_chain_computes(work, baseline, target):
     b = baseline(target)

@@ -15,7 +15,7 @@ from shadergen import precision_modes
 from shadergen.cli import main
 from shadergen.pack import load_pack
 from shadergen.target import targets
-from shadergen.testing import require_runner
+from shadergen.testing import require_runner, use_file
 from shadergen.validate import validate_pack
 
 SCENE = """material face : skin {
@@ -142,4 +142,4 @@ def test_rebuilding_in_another_mode_renders_the_sources_again(tmp_path):
         src.write_text(SCENE.replace("MODE", mode))
         r = CliRunner().invoke(main, ["build", str(src), "-o", str(out)])
         assert r.exit_code == 0, r.output
-    assert "#define SG_FAST" in (out / "face" / "specular.cl").read_text()
+    assert "#define SG_FAST" in use_file(out, "face/specular.cl").read_text()

@@ -3,11 +3,14 @@ technique's material, validates on every target; each technique's behaviour is t
 own folder. Validation of every technique on every target is tests/test_catalogue.py's."""
 from __future__ import annotations
 
+import pytest
+
 from shadergen import api
 from shadergen.target import targets
 from shadergen.testing import EXAMPLES, require_runner
 
 
+@pytest.mark.slow          # every water material of the example scene: ~11 s
 def test_the_example_scene_validates():
     for t in targets().values():
         require_runner(t.runner)
