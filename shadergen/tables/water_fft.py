@@ -30,6 +30,17 @@ def water_fft_gravity() -> float:
     return GRAVITY
 
 
+@table("water_fft_rate")
+def water_fft_rate() -> list[str]:
+    """g / (2 pi) (m/s^2) as a double-float pair (hi, lo) of float32 values: with
+    |k| = 2 pi |n| / patch, the frequency in cycles is (w / 2 pi)^2 = (g / 2 pi) |n| / patch,
+    read by water_fft_spectrum's double-float phase."""
+    rate = GRAVITY / (2.0 * np.pi)
+    hi = np.float32(rate)
+    lo = np.float32(rate - float(hi))
+    return [repr(float(hi)), repr(float(lo))]
+
+
 def wave_numbers(n: int, patch: float) -> tuple[np.ndarray, np.ndarray]:
     """(kx, kz) (n, n) of texel (x, y) of the spectrum in FFT order: index i < n / 2 is
     i cycles per patch, i >= n / 2 is i - n; k = 2 pi index / patch (rad/m)."""

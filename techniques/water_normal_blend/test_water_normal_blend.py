@@ -78,3 +78,17 @@ def test_a_map_read_a_texel_off_fails_the_tolerance():
     inp["detail_a"] = np.roll(inp["detail_a"], 1, axis=1)
     off = api.run_reference("water_normal_blend", inp, DEFAULTS)["normal"]
     assert np.abs(off - ref).max() > 30 * TOL
+
+
+@pytest.mark.parametrize("backend", TARGETS)
+def test_the_scroll_is_exact_at_the_end_of_the_time_range(backend):
+    """Maps at 100 m/s on 1 m tiles at t = 600 s (6e4 tiles of scroll, along +x and +z, so
+    the direction's cos/sin are exact): within a tenth of the tolerance of the float64
+    reference (600x the tolerance before the scroll was reduced modulo the tile)."""
+    require_runner(targets()[backend].runner)
+    params = DEFAULTS | {"time": 600.0, "speed": [100.0] * 4, "strength": [4.0] * 4,
+                         "direction": [0.0, 1.5707963705062866, 0.0, 0.0], "tile": [1.0] * 4}
+    inp = _inputs()
+    ref = api.run_reference("water_normal_blend", inp, params)["normal"]
+    got = api.run_technique("water_normal_blend", inp, params, backend)["normal"]
+    assert np.abs(got - ref).max() < 0.1 * TOL
