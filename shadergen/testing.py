@@ -230,3 +230,25 @@ def use_file(pack: Path, use: str) -> Path:
                 targets()[v["target"]].file_ext == ext:
             return pack / v["file"]
     raise KeyError(f"{pack}: no use {use}")
+
+
+def technique_target_cases(pairs) -> list:
+    """pytest params of (technique, target) pairs, "<category>/<technique>-<target>", where the
+    fast suite keeps one target per technique, rotating through the targets so every technique
+    and every target stays in it; the other pairs are marked slow (.ci/run runs them). For the
+    technique x target matrices that would otherwise dominate the README's test command."""
+    from .catalog import techniques
+    pairs, seen = list(pairs), {}
+    for t, _ in pairs:
+        seen.setdefault(t, len(seen))
+    by_t: dict = {}
+    for t, tg in pairs:              # rotate among the targets that emit it (the rest skip)
+        if targets()[tg].emits(t):
+            by_t.setdefault(t, []).append(tg)
+    out = []
+    for t, tg in pairs:
+        emitting = by_t.get(t) or [tg]
+        fast = emitting[seen[t] % len(emitting)]
+        out.append(pytest.param(t, tg, id=f"{techniques()[t].category}/{t}-{tg}",
+                                marks=() if tg == fast else pytest.mark.slow))
+    return out

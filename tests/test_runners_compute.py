@@ -7,7 +7,7 @@ import dataclasses
 
 import pytest
 
-from shadergen.testing import runner_for
+from shadergen.testing import runner_for, technique_target_cases
 from shadergen.catalog import techniques
 from shadergen.ir import ParamValue
 from shadergen.metrics import compare_pair
@@ -21,9 +21,8 @@ from shadergen.validate import validate_pack
 
 SIZE = (40, 24)       # not a multiple of the 8x8 work group: the guard matters
 
-CASES = [pytest.param(t, tg, id=f"{techniques()[t].category}/{t}-{tg}")
-         for t in techniques() for tg, target in targets().items()
-         if "comp" in target.stages and target.runner in runner_paths()]
+CASES = technique_target_cases((t, tg) for t in techniques() for tg, target in targets().items()
+                               if "comp" in target.stages and target.runner in runner_paths())
 
 
 def _variant(technique, target) -> Variant:

@@ -13,7 +13,7 @@ import pytest
 from click.testing import CliRunner
 
 from shadergen import binaries
-from shadergen.testing import require_runner
+from shadergen.testing import require_runner, technique_target_cases
 from shadergen.catalog import techniques
 from shadergen.cli import main
 from shadergen.ir import ParamValue
@@ -32,8 +32,8 @@ _LITERAL = re.compile(
     r"(?<![\w.])((?:\d+\.\d*|\.\d+)(?:[eE][+-]?\d+)?|\d+[eE][+-]?\d+)(f?)(?![\w.])")
 _COMMENT_OR_DIRECTIVE = re.compile(r"//[^\n]*|/\*.*?\*/|^[ \t]*#[^\n]*", re.S | re.M)
 
-CASES = [pytest.param(t, tg, id=f"{techniques()[t].category}/{t}-{tg}")
-         for t in techniques() for tg, target in targets().items() if target.runner in runner_paths()]
+CASES = technique_target_cases((t, tg) for t in techniques() for tg, target in targets().items()
+                               if target.runner in runner_paths())
 
 
 def _entry(technique: str, target: str, material: str = "m") -> PackEntry:
