@@ -118,6 +118,14 @@ def check_device_variables() -> None:
                        code="E-device")
 
 
+
+def copy_texels(size: tuple[int, int]):
+    """The bandwidth probe's input (Runner.copy_request): every texel value distinct, so a
+    copy that drops or moves a texel shows."""
+    w, h = size
+    return np.arange(w * h * 4, dtype=np.float32).reshape(h, w, 4) / (w * h * 4)
+
+
 @dataclass
 class PassTimes:
     """Seconds of repeated runs of one pass alone (no upload or read-back), after warm-up.

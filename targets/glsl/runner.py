@@ -30,6 +30,7 @@ import time
 import numpy as np
 
 from shadergen.runners.base import (PROBE_N, BackendUnavailable, CompileError, PassTimes,
+                                    copy_texels,
                                     Runner, RunRequest, env_index, parse_device, stored,
                                     wall_vertex_times, with_defines)
 
@@ -157,9 +158,7 @@ class GLSLRunner(Runner):
         return any(r in renderer for r in _CPU_RENDERERS)
 
     def copy_request(self, size: tuple[int, int]) -> RunRequest:
-        w, h = size
-        texels = np.arange(w * h * 4, dtype=np.float32).reshape(h, w, 4) / (w * h * 4)
-        return RunRequest(_COPY, "main", size, {"t": texels}, {"t": "nearest"},
+        return RunRequest(_COPY, "main", size, {"t": copy_texels(size)}, {"t": "nearest"},
                           outputs=["o"], stage="frag")
 
     def time_pass(self, req: RunRequest, repeat: int, warmup: int = 2) -> PassTimes:

@@ -16,16 +16,25 @@ def complete(v, common: dict) -> dict:
         return _vertex(v, common)
     args = [{"name": t["name"], "kind": "image2d_t", "access": "read_only", "texture": t["index"]}
             for t in common["textures"]]
-    args += [{"name": uniform_name(p.name), "kind": "value", "type": v.target.types[p.type]}
-             for p in v.uniforms]
-    args += [{"name": f"sg_buf_{o['name']}", "kind": "buffer", "type": "float4",
-              "output": o["index"]} for o in common["outputs"]]
-    args.append({"name": "sg_size", "kind": "value", "type": "int2"})
-    for i, a in enumerate(args):
-        a["index"] = i
+    args = _indexed(args + _values_and_outputs(v, common))
     # the options validation builds it with (target.toml build_options): OpenCL C 1.2
     return {**common, "kernel_args": args, "global_size": "sg_size", "local_size": None,
             "build_options": list(v.target.options.get("build_options", []))}
+
+
+def _values_and_outputs(v, common: dict) -> list:
+    """The arguments after the inputs, in every kernel: the uniforms, the output buffers, sg_size."""
+    return ([{"name": uniform_name(p.name), "kind": "value", "type": v.target.types[p.type]}
+             for p in v.uniforms] +
+            [{"name": f"sg_buf_{o['name']}", "kind": "buffer", "type": "float4",
+              "output": o["index"]} for o in common["outputs"]] +
+            [{"name": "sg_size", "kind": "value", "type": "int2"}])
+
+
+def _indexed(args: list) -> list:
+    for i, a in enumerate(args):
+        a["index"] = i
+    return args
 
 
 def _vertex(v, common: dict) -> dict:
@@ -34,13 +43,7 @@ def _vertex(v, common: dict) -> dict:
     size is sg_size.x * sg_size.y, one work item per vertex."""
     args = [{"name": t["name"], "kind": "buffer", "type": "float4", "access": "read_only",
              "attribute": t["index"]} for t in common["textures"]]
-    args += [{"name": uniform_name(p.name), "kind": "value", "type": v.target.types[p.type]}
-             for p in v.uniforms]
-    args += [{"name": f"sg_buf_{o['name']}", "kind": "buffer", "type": "float4",
-              "output": o["index"]} for o in common["outputs"]]
-    args.append({"name": "sg_size", "kind": "value", "type": "int2"})
-    for i, a in enumerate(args):
-        a["index"] = i
+    args = _indexed(args + _values_and_outputs(v, common))
     out = {**common, "textures": []}       # a vertex kernel reads buffers, no image
     out["attributes"] = [{"name": t["name"], "location": t["index"], "type": "float4",
                           "format": "float32x4"} for t in common["textures"]]

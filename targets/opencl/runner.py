@@ -19,6 +19,7 @@ import time
 import numpy as np
 
 from shadergen.runners.base import (PROBE_N, BackendUnavailable, CompileError, PassTimes,
+                                    copy_texels,
                                     Runner, RunRequest, env_index, parse_device, stored,
                                     wall_vertex_times)
 
@@ -129,9 +130,8 @@ class OpenCLRunner(Runner):
         return bool(self.device.type & self.cl.device_type.CPU)
 
     def copy_request(self, size: tuple[int, int]) -> RunRequest:
-        w, h = size
-        texels = np.arange(w * h * 4, dtype=np.float32).reshape(h, w, 4) / (w * h * 4)
-        return RunRequest(_COPY, "copy", size, {"t": texels}, outputs=["o"], stage="kernel")
+        return RunRequest(_COPY, "copy", size, {"t": copy_texels(size)}, outputs=["o"],
+                          stage="kernel")
 
     def _args(self, req: RunRequest):
         cl, (w, h) = self.cl, req.size
@@ -194,10 +194,15 @@ class OpenCLRunner(Runner):
         args += bufs + [np.array([w, h], np.int32)]
         kernel = cl.Kernel(prog, req.entry)
         kernel(self.queue, (w, h), None, *args)
+        return self._read_back(req.outputs, bufs, (w, h))
+
+    def _read_back(self, outputs, bufs, size) -> dict[str, np.ndarray]:
+        """Each output buffer as an (H, W, 4) float32 array, after the queue has finished."""
+        w, h = size
         out = {}
-        for name, buf in zip(req.outputs, bufs):
+        for name, buf in zip(outputs, bufs):
             host = np.empty((h, w, 4), np.float32)
-            cl.enqueue_copy(self.queue, host, buf)
+            self.cl.enqueue_copy(self.queue, host, buf)
             out[name] = host
         self.queue.finish()
         return out
@@ -215,10 +220,4 @@ class OpenCLRunner(Runner):
                           hostbuf=np.zeros((h, w, 4), np.float32)) for _ in req.outputs]
         cl.Kernel(prog, req.entry)(self.queue, (w * h,), None, *args, *bufs,
                                    np.array([w, h], np.int32))
-        out = {}
-        for name, buf in zip(req.outputs, bufs):
-            host = np.empty((h, w, 4), np.float32)
-            cl.enqueue_copy(self.queue, host, buf)
-            out[name] = host
-        self.queue.finish()
-        return out
+        return self._read_back(req.outputs, bufs, (w, h))

@@ -29,6 +29,7 @@ import struct
 import numpy as np
 
 from shadergen.runners.base import (PROBE_N, BackendUnavailable, CompileError, PassTimes,
+                                    copy_texels,
                                     Runner, RunRequest, env_index, parse_device, with_defines)
 from shadergen.targets.vulkan.spirv import reflect
 
@@ -305,9 +306,7 @@ class VulkanRunner(Runner):
         return self.props.deviceType == self.vk.VK_PHYSICAL_DEVICE_TYPE_CPU
 
     def copy_request(self, size: tuple[int, int]) -> RunRequest:
-        w, h = size
-        texels = np.arange(w * h * 4, dtype=np.float32).reshape(h, w, 4) / (w * h * 4)
-        return RunRequest(_COPY, "main", size, {"t": texels}, {"t": "nearest"},
+        return RunRequest(_COPY, "main", size, {"t": copy_texels(size)}, {"t": "nearest"},
                           outputs=["o"], stage="frag")
 
     def time_pass(self, req: RunRequest, repeat: int, warmup: int = 2) -> PassTimes:
