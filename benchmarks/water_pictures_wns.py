@@ -11,31 +11,24 @@ planar reflection blurred and stored as RGBM8 at 512x512 (the talk's size).
 from __future__ import annotations
 
 import argparse
+import sys
 from pathlib import Path
 
 import numpy as np
 
-from shadergen import api
-from shadergen.reference.water_ns import divergence
-from shadergen.report import Display, heatmap, write_png
-from shadergen.tables.water_ns import NS_JACOBI_ITERATIONS
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from doc_pictures import _save  # noqa: E402  (the same strip of panels, one PNG)
 
-IMG = Path(__file__).resolve().parents[1] / "docs" / "img"
+from shadergen import api  # noqa: E402
+from shadergen.reference.water_ns import divergence  # noqa: E402
+from shadergen.report import Display, heatmap  # noqa: E402
+from shadergen.tables.water_ns import NS_JACOBI_ITERATIONS  # noqa: E402
+
 SIZE = (256, 256)
 
 
 def _panel(img, ref=None, channels=3):
     return np.asarray(Display(img if ref is None else ref, channels)(img))
-
-
-def _save(name, panels):
-    h = max(p.shape[0] for p in panels)
-    gap = np.full((h, 4, 3), 255, np.uint8)
-    row = []
-    for p in panels:
-        row += [p, gap]
-    write_png(IMG / f"{name}.png", np.concatenate(row[:-1], 1))
-    print("wrote", IMG / f"{name}.png")
 
 
 def simulate(steps: int, size=SIZE):
