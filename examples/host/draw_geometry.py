@@ -4,8 +4,8 @@ and the mesh files (docs/geometry.md, docs/pack.md "Geometry passes").
 
     python examples/host/draw_geometry.py PACK_DIR --out DIR [--target glsl|glsl_es]
 
-Imports numpy, moderngl and the standard library, nothing of shadergen. For every variant of
-the target with a `geometry` key and a fragment program (the GL targets draw; OpenCL's vertex
+Imports numpy, moderngl, the standard library and render.py beside it, nothing of
+shadergen. For every variant of the target with a `geometry` key and a fragment program (the GL targets draw; OpenCL's vertex
 kernel has no rasterization), it does what an engine does with the manifest alone:
 
 - the vertex buffer: `geometry.mesh.file`, float32 RGBA per vertex (little-endian), W x H
@@ -36,13 +36,11 @@ from pathlib import Path
 
 import numpy as np
 
-EXIT_PACK, EXIT_BACKEND, EXIT_RUN = 2, 3, 4
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+# the frame host beside it: the same error (exit 2 for a bad pack) and PNG writer
+from render import HostError, write_png  # noqa: E402
 
-
-class HostError(Exception):
-    def __init__(self, message: str, code: int = EXIT_PACK):
-        super().__init__(message)
-        self.code = code
+EXIT_BACKEND, EXIT_RUN = 3, 4
 
 
 def grid_indices(w: int, h: int) -> np.ndarray:
@@ -128,20 +126,6 @@ def draw(ctx, pack: Path, v: dict) -> dict[str, np.ndarray]:
     for x in [vao, fbo, depth, vbo, ibo, prog] + colors:
         x.release()
     return out
-
-
-def write_png(path: Path, rgb: np.ndarray) -> None:
-    import struct
-    import zlib
-    h, w, _ = rgb.shape
-    raw = b"".join(b"\x00" + rgb[y].tobytes() for y in range(h))
-
-    def chunk(kind, data):
-        return struct.pack(">I", len(data)) + kind + data + struct.pack(
-            ">I", zlib.crc32(kind + data) & 0xFFFFFFFF)
-    path.write_bytes(b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 8, 2, 0,
-                                                                       0, 0))
-                     + chunk(b"IDAT", zlib.compress(raw, 9)) + chunk(b"IEND", b""))
 
 
 def main(argv=None) -> int:
