@@ -5,8 +5,8 @@ and the mesh files (docs/geometry.md, docs/pack.md "Geometry passes").
     python examples/host/draw_geometry.py PACK_DIR --out DIR [--target glsl|glsl_es]
 
 Imports numpy, moderngl, the standard library and render.py beside it, nothing of
-shadergen. For every variant of the target with a `geometry` key and a fragment program (the GL targets draw; OpenCL's vertex
-kernel has no rasterization), it does what an engine does with the manifest alone:
+shadergen. For every variant of the target with a `geometry` key and a fragment program (the
+GL targets draw; OpenCL's vertex kernel has no rasterization), it does what an engine does with the manifest alone:
 
 - the vertex buffer: `geometry.mesh.file`, float32 RGBA per vertex (little-endian), W x H
   = `mesh.vertices` in row order; the attributes at `vertex_layout` (location, stride 16,
