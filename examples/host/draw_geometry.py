@@ -6,7 +6,8 @@ and the mesh files (docs/geometry.md, docs/pack.md "Geometry passes").
 
 Imports numpy, moderngl, the standard library and render.py beside it, nothing of
 shadergen. For every variant of the target with a `geometry` key and a fragment program (the
-GL targets draw; OpenCL's vertex kernel has no rasterization), it does what an engine does with the manifest alone:
+GL targets draw; OpenCL's vertex kernel has no rasterization), it does what an engine does
+with the manifest alone:
 
 - the vertex buffer: `geometry.mesh.file`, float32 RGBA per vertex (little-endian), W x H
   = `mesh.vertices` in row order; the attributes at `vertex_layout` (location, stride 16,
@@ -15,8 +16,8 @@ GL targets draw; OpenCL's vertex kernel has no rasterization), it does what an e
   with corner i = y W + x the triangles (i, i+1, i+W) and (i+1, i+W+1, i+W), uint32);
 - the program: the vertex program (`file`) and the fragment program (`geometry.fragment.file`),
   linked; uniforms set by name with the manifest's defaults; `sg_grid` = (W, H) (the vertex
-  program's) and `sg_size` = the target size (the fragment program's); `sg_model_view_proj` = the camera's
-  `validation_view` matrix (row-major, so uploaded transposed), drawn at its `size`;
+  program's) and `sg_size` = the target size (the fragment program's); `sg_model_view_proj` =
+  the camera's `validation_view` matrix (row-major, so uploaded transposed), drawn at its `size`;
 - the pipeline: colour targets `fragment.outputs` (RGBA32F at `location`, cleared to
   `clear`), a depth32f buffer cleared to `depth_clear`, depth test / write, cull with
   counter-clockwise front faces, no blend, triangles.
