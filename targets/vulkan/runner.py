@@ -26,6 +26,8 @@ the manifest (interface.py) to the same declarations.
 from __future__ import annotations
 
 import struct
+from contextlib import contextmanager
+
 import numpy as np
 
 from shadergen.runners.base import (PROBE_N, BackendUnavailable, CompileError, PassTimes,
@@ -292,9 +294,16 @@ class VulkanRunner(Runner):
         return _compile(with_defines(req.source, req.defines), stage, req.entry)
 
     def run(self, req: RunRequest) -> dict[str, np.ndarray]:
+        with self._held() as free:
+            return self._run(req, *self._checked(req), free)
+
+    @contextmanager
+    def _held(self):
+        """The list the Vulkan objects' destroy calls go in, run in reverse once the device
+        is idle."""
         free: list = []
         try:
-            return self._run(req, *self._checked(req), free)
+            yield free
         finally:
             self.vk.vkDeviceWaitIdle(self.device)
             for f in reversed(free):
@@ -313,8 +322,8 @@ class VulkanRunner(Runner):
         """The pass alone, submitted again and again after one upload: on a CPU device the
         wall time of submit + wait, interleaved with an empty pass of the same size and
         outputs (as the GL runner on llvmpipe); on a GPU the device's timestamps around it."""
-        cpu, free = self.on_cpu, []
-        try:
+        cpu = self.on_cpu
+        with self._held() as free:
             code, info = self._checked(req)
             runs = [self._run(req, code, info, free, timer="wall" if cpu else "timestamps")]
             if cpu:
@@ -329,10 +338,6 @@ class VulkanRunner(Runner):
                 if cpu:
                     empties.append(runs[1]())
             return PassTimes(samples, empties, "wall-minus-empty" if cpu else "timestamps")
-        finally:
-            self.vk.vkDeviceWaitIdle(self.device)
-            for f in reversed(free):
-                f()
 
     def _checked(self, req: RunRequest) -> tuple[bytes, dict]:
         """The module to run for `req` and what it declares; CompileError if it cannot."""
